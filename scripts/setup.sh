@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Installs every Debian package bearingtwin needs. Safe to run again: apt-get skips what is
+# already installed. Runs `apt-get update` first, as a fresh Debian 12 machine needs it.
+set -euo pipefail
+
+PACKAGES=(
+  build-essential cmake pkg-config git
+  libceres-dev libeigen3-dev libnlopt-cxx-dev libfftw3-dev libcli11-dev nlohmann-json3-dev
+  libmatio-dev libsundials-dev libgtest-dev libgmock-dev libbenchmark-dev
+  python3-numpy python3-scipy python3-pandas
+)
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ "${#missing[@]}" -eq 0 ]; then
+  echo "setup: all ${#PACKAGES[@]} packages already installed"
+  exit 0
+fi
+echo "setup: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
