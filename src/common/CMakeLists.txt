@@ -1,4 +1,4 @@
-bt_library(common SOURCES error.cc atomic_file.cc provenance.cc data_root.cc progress.cc)
+bt_library(common SOURCES error.cc atomic_file.cc provenance.cc data_root.cc progress.cc svg_plot.cc)
 set_source_files_properties(provenance.cc PROPERTIES COMPILE_DEFINITIONS
     "BT_VERSION=\"${PROJECT_VERSION}\";BT_GIT_COMMIT=\"${BT_GIT_COMMIT}\"")
 set_source_files_properties(data_root.cc PROPERTIES COMPILE_DEFINITIONS

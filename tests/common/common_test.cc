@@ -1,0 +1,97 @@
+// Tests of the shared utilities: checksums, atomic writes, command-line quoting.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "common/atomic_file.h"
+#include "common/error.h"
+#include "common/provenance.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path TempDir(const std::string& name) {
+  fs::path d = fs::temp_directory_path() / ("bt_common_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string ReadAll(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// FIPS 180-2 test vectors.
+TEST(Sha256, KnownVectors) {
+  EXPECT_EQ(bt::Sha256Hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  EXPECT_EQ(bt::Sha256Hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  EXPECT_EQ(bt::Sha256Hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"),
+            "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+  EXPECT_EQ(bt::Sha256Hex(std::string(1000000, 'a')),
+            "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
+}
+
+// The file checksum agrees with the system's sha256sum on the same bytes.
+TEST(Sha256, FileMatchesSha256sum) {
+  fs::path d = TempDir("sha");
+  fs::path f = d / "x.bin";
+  std::string bytes;
+  for (int i = 0; i < 100000; ++i) bytes += static_cast<char>((i * 7919) & 0xff);
+  std::ofstream(f, std::ios::binary) << bytes;
+  const std::string cmd = "sha256sum '" + f.string() + "' 2>/dev/null";
+  FILE* p = popen(cmd.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  char buf[128] = {0};
+  ASSERT_NE(fgets(buf, sizeof buf, p), nullptr);
+  pclose(p);
+  EXPECT_EQ(bt::Sha256File(f), std::string(buf).substr(0, 64));
+  EXPECT_THROW(bt::Sha256File(d / "missing"), bt::DataError);
+}
+
+// A writer that throws midway leaves neither the final file nor a temporary behind, and an
+// existing file keeps its old content.
+TEST(AtomicFile, FailedWriteLeavesNothing) {
+  fs::path d = TempDir("atomic");
+  fs::path f = d / "out.json";
+  EXPECT_THROW(bt::WriteFileAtomic(f, [](std::ostream& o) {
+                 o << "partial";
+                 throw bt::DataError("boom");
+               }),
+               bt::DataError);
+  EXPECT_FALSE(fs::exists(f));
+  bt::WriteFileAtomic(f, std::string("old"));
+  EXPECT_THROW(bt::WriteFileAtomic(f, [](std::ostream& o) {
+                 o << "new but partial";
+                 throw bt::DataError("boom");
+               }),
+               bt::DataError);
+  EXPECT_EQ(ReadAll(f), "old");
+  int entries = 0;
+  for (auto& e : fs::directory_iterator(d)) { (void)e; ++entries; }
+  EXPECT_EQ(entries, 1) << "a temporary file was left behind";
+}
+
+TEST(AtomicFile, CreatesParentsAndReplaces) {
+  fs::path d = TempDir("atomic2");
+  fs::path f = d / "a" / "b" / "c.txt";
+  bt::WriteFileAtomic(f, std::string("one"));
+  bt::WriteFileAtomic(f, std::string("two"));
+  EXPECT_EQ(ReadAll(f), "two");
+}
+
+TEST(Provenance, CommandLineQuotesSpaces) {
+  const char* argv[] = {"calibrate", "--dataset", "xjtu", "2_5", "--out", "a b.json"};
+  EXPECT_EQ(bt::JoinCommandLine(6, argv), "calibrate --dataset xjtu 2_5 --out 'a b.json'");
+  bt::Provenance p;
+  EXPECT_FALSE(p.version.empty());
+  EXPECT_FALSE(p.git_commit.empty());
+}
+
+}  // namespace
