@@ -95,3 +95,52 @@ TEST(Provenance, CommandLineQuotesSpaces) {
 }
 
 }  // namespace
+
+#include "common/json_schema.h"
+#include "common/svg_plot.h"
+
+namespace {
+
+// Each supported keyword accepts a conforming document and names the path of a violation.
+TEST(JsonSchema, AcceptsAndRejects) {
+  const nlohmann::json schema = nlohmann::json::parse(R"({
+    "type": "object", "required": ["v", "xs"], "additionalProperties": false,
+    "$defs": {"pos": {"type": "number", "exclusiveMinimum": 0}},
+    "properties": {
+      "v": {"const": "s/1"},
+      "kind": {"enum": ["a", "b"]},
+      "xs": {"type": "array", "minItems": 2, "items": {"$ref": "#/$defs/pos"}},
+      "n": {"type": "integer", "minimum": 1, "maximum": 3}
+    }})");
+  EXPECT_TRUE(bt::ValidateJsonSchema(schema, nlohmann::json::parse(R"({"v":"s/1","xs":[1,2],"n":2,"kind":"a"})")).empty());
+  auto errs = bt::ValidateJsonSchema(schema, nlohmann::json::parse(R"({"v":"s/2","xs":[1,-2],"n":4,"kind":"c","extra":1})"));
+  ASSERT_EQ(errs.size(), 5u);
+  auto has = [&](const std::string& s) {
+    for (auto& e : errs) if (e.find(s) != std::string::npos) return true;
+    return false;
+  };
+  EXPECT_TRUE(has("/v: must be"));
+  EXPECT_TRUE(has("/xs/1:"));
+  EXPECT_TRUE(has("/n:"));
+  EXPECT_TRUE(has("/kind:"));
+  EXPECT_TRUE(has("/extra:"));
+  EXPECT_FALSE(bt::ValidateJsonSchema(schema, nlohmann::json::parse(R"({"v":"s/1"})")).empty());
+  EXPECT_THROW(bt::ValidateJsonSchema(nlohmann::json::parse(R"({"pattern":"x"})"), 1), bt::ConfigError);
+}
+
+// The plot is a complete SVG document with one path per line series and the labels escaped.
+TEST(SvgPlot, RendersSeriesAndEscapes) {
+  bt::PlotSeries s{"a<b", {0, 1, 2}, {1, 2, 3}};
+  bt::PlotOptions o;
+  o.title = "t&t";
+  const std::string svg = bt::RenderSvgPlot({s, s}, {}, o);
+  EXPECT_EQ(svg.rfind("<svg", 0), 0u);
+  EXPECT_NE(svg.find("</svg>"), std::string::npos);
+  EXPECT_NE(svg.find("a&lt;b"), std::string::npos);
+  EXPECT_NE(svg.find("t&amp;t"), std::string::npos);
+  std::size_t paths = 0;
+  for (std::size_t p = svg.find("<path"); p != std::string::npos; p = svg.find("<path", p + 1)) ++paths;
+  EXPECT_EQ(paths, 2u);
+}
+
+}  // namespace
