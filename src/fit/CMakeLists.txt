@@ -1,0 +1,3 @@
+bt_library(fit
+  SOURCES fpt.cc fit_degradation.cc internal/initial_guess.cc internal/robust_stats.cc
+  DEPS bt_common Ceres::ceres NLopt::nlopt Eigen3::Eigen)
