@@ -15,6 +15,10 @@ option(BT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" 
 option(BT_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# GCC 12 reports -Wrestrict false positives inside libstdc++ string concatenation (GCC bug 105329).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-Wno-restrict)
+endif()
 if(BT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)

@@ -25,10 +25,12 @@ using nlohmann::json;
 constexpr double kMm = 1e-3;
 constexpr double kInch = 0.0254;
 
+#ifndef BT_CATALOG_EMBEDDED
 // The catalog that catalog.cc was compiled beside: <checkout>/src/ingest/catalog.cc.
 fs::path SourceCatalogPath() {
   return fs::path(__FILE__).parent_path().parent_path().parent_path() / "datasets" / "catalog.json";
 }
+#endif
 
 std::string ReadCatalogFile(const fs::path& path, const std::string& how) {
   std::ifstream in(path, std::ios::binary);
