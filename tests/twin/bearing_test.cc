@@ -1,0 +1,86 @@
+// Geometry-derived bearing quantities against the values tabulated in physics.md §4.4–4.6.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "common/error.h"
+#include "twin/components/bearing.h"
+#include "twin/twin_parameters.h"
+
+namespace bt::twin {
+namespace {
+
+ingest::BearingGeometry Geometry(double d_mm, double dp_mm, int n) {
+  ingest::BearingGeometry g;
+  g.id = "test";
+  g.ball_diameter_m = d_mm * 1e-3;
+  g.pitch_diameter_m = dp_mm * 1e-3;
+  g.num_balls = n;
+  return g;
+}
+
+// physics.md §4.6 table (three significant digits, so 1 %).
+TEST(HertzBallStiffness, MatchesHarrisTable) {
+  EXPECT_NEAR(HertzBallStiffness(Geometry(7.94, 39.04, 9), 0.52), 9.28e9, 0.01 * 9.28e9);
+  EXPECT_NEAR(HertzBallStiffness(Geometry(7.94, 39.04, 9), 0.515), 1.03e10, 0.01 * 1.03e10);
+  EXPECT_NEAR(HertzBallStiffness(Geometry(6.75, 28.55, 8), 0.53), 7.45e9, 0.01 * 7.45e9);
+  EXPECT_NEAR(HertzBallStiffness(Geometry(7.92, 34.55, 8), 0.52), 9.26e9, 0.01 * 9.26e9);
+}
+
+// physics.md §4.4: B = 1 mm, d = 7.94 mm, D = 39.32 mm gives 2.42° on the outer race and
+// 3.65° on the inner race; the depth is capped at the ball's drop, 31.6 µm.
+TEST(Bearing, DefectSpanUsesEachRaceRadius) {
+  TwinParameters p = DefaultTwinParameters("6205");
+  p.geometry = Geometry(7.94, 39.32, 9);
+  p.defect.width_m = 1e-3;
+  p.defect.depth_m = 0.6e-3;
+  p.defect.location = DefectLocation::kOuterRace;
+  Bearing outer(p, 0, 1);
+  EXPECT_NEAR(outer.defect_span_rad() * 180 / M_PI, 2.42, 0.005);
+  EXPECT_NEAR(outer.defect_depth_m(), 31.6e-6, 0.05e-6);
+  p.defect.location = DefectLocation::kInnerRace;
+  Bearing inner(p, 0, 1);
+  EXPECT_NEAR(inner.defect_span_rad() * 180 / M_PI, 3.65, 0.005);
+  p.defect.depth_m = 10e-6;  // Shallower than the ball drop: the true depth rules.
+  Bearing shallow(p, 0, 1);
+  EXPECT_DOUBLE_EQ(shallow.defect_depth_m(), 10e-6);
+}
+
+// Kinematic ratios: cage (1 − r)/2 and spin (D/2d)(1 − r²), physics.md §1.2 for the 6203.
+TEST(Bearing, KinematicRatios) {
+  TwinParameters p = DefaultTwinParameters("6205");
+  p.geometry = Geometry(6.75, 28.55, 8);
+  Bearing b(p, 0, 1);
+  EXPECT_NEAR(b.cage_ratio() * 25, 9.54466, 1e-5);
+  EXPECT_NEAR(b.spin_ratio() * 25, 49.91503, 1e-5);
+  const FaultOrders o = TwinFaultOrders(p);
+  EXPECT_NEAR(o.bpfo * 25, 76.35727, 1e-5);
+  EXPECT_NEAR(o.bpfi * 25, 123.64273, 1e-5);
+}
+
+// A rectangular profile exposes 2 roots per ball, sign-changing exactly at the window edges.
+TEST(Bearing, RectangularProfileRootsMarkEdges) {
+  TwinParameters p = DefaultTwinParameters("6205");
+  p.defect.location = DefectLocation::kOuterRace;
+  p.defect.profile = DefectProfile::kRectangular;
+  Bearing b(p, 0, 1);
+  ASSERT_EQ(b.num_roots(), 2 * p.geometry.num_balls);
+  // Put ball 0 exactly on the leading edge: θ_s = (φ_d − span/2) / cage_ratio.
+  double x[Bearing::kNumStates] = {};
+  const double lead = p.defect.angle_rad - 0.5 * b.defect_span_rad();
+  double f = 1, load = 0;
+  const double* in[2] = {&f, &load};
+  std::vector<double> g(b.num_roots());
+  x[10] = lead / b.cage_ratio();
+  b.CalcRoots(0, x, in, g.data());
+  EXPECT_NEAR(g[0], 0, 1e-12);
+  x[10] = (lead + b.defect_span_rad()) / b.cage_ratio();
+  b.CalcRoots(0, x, in, g.data());
+  EXPECT_NEAR(g[1], 0, 1e-12);
+  EXPECT_GT(std::abs(g[0]), 1e-3);
+  p.defect.profile = DefectProfile::kSmooth;
+  EXPECT_EQ(Bearing(p, 0, 1).num_roots(), 0);
+}
+
+}  // namespace
+}  // namespace bt::twin
