@@ -1,0 +1,45 @@
+// calibrate: fit the degradation law to a run-to-failure run and map it through the twin.
+#include <CLI/CLI.hpp>
+
+#include "calibrate/jobs.h"
+#include "common/app_main.h"
+#include "common/provenance.h"
+
+int main(int argc, char** argv) {
+  bt::calibrate::CalibrateJob job;
+  std::vector<std::string> dataset;
+  std::string data_root;
+  std::string law = "seed-exponential";
+  CLI::App app{"Calibrate the bearing twin on a run-to-failure run (docs/calibration.md)"};
+  app.add_option("--dataset", dataset, "Catalog run: NAME RUN, e.g. --dataset xjtu 2_5")->expected(2);
+  app.add_option("--data-root", data_root, "Dataset root (default: ../shared/datasets, else $BEARINGTWIN_DATA)");
+  app.add_option("--folder", job.folder, "A plain folder of snapshots instead of a catalog run");
+  app.add_option("--format", job.format, "Snapshot format for --folder")->check(CLI::IsMember({"xjtu", "femto", "ims"}));
+  app.add_option("--bearing", job.bearing, "Catalog bearing id for --folder (e.g. uer204)");
+  app.add_option("--rpm", job.rpm, "Shaft speed for --folder [rpm]")->check(CLI::PositiveNumber);
+  app.add_option("--load", job.load_n, "Radial load for --folder [N]")->check(CLI::NonNegativeNumber);
+  app.add_option("--fault", job.fault, "Failed element when the catalog does not say")
+      ->check(CLI::IsMember({"outer", "inner", "ball", "cage"}));
+  app.add_option("--channel", job.options.channel, "Health-indicator channel (default: the one that rises most)");
+  app.add_option("--law", law, "Degradation law")->check(CLI::IsMember({"seed-exponential", "gebraeel"}));
+  app.add_option("--out", job.out, "Calibration JSON (default results/<dataset>_<run>.json)");
+  app.add_option("--report", job.report_dir, "Folder for the Markdown/SVG report");
+  app.add_option("--seed", job.seed, "Seed of the twin noise");
+  app.add_flag("--no-synthetic", [&](std::int64_t) { job.synthetic_if_missing = false; },
+               "Fail when the data are absent instead of showing the job on twin-generated data");
+  app.add_option("--synthetic-snapshot-length", job.synthetic_snapshot_length,
+                 "Samples per synthetic snapshot (default: the dataset's)")->check(CLI::Range(256L, 1L << 22));
+  app.add_flag("--quiet", job.quiet, "No progress on stderr");
+  BT_CLI_PARSE(app, argc, argv);
+  if (!dataset.empty()) {
+    job.dataset = dataset[0];
+    job.run_id = dataset[1];
+  }
+  if (!data_root.empty()) job.data_root = data_root;
+  if (law == "gebraeel") {
+    job.options.indicator_fit.law = bt::fit::DegradationLaw::kGebraeel;
+    job.options.defect_fit.law = bt::fit::DegradationLaw::kGebraeel;
+  }
+  job.command_line = bt::JoinCommandLine(argc, argv);
+  return bt::app::RunMain("calibrate", [&] { bt::calibrate::RunCalibrateJob(job); });
+}

@@ -1,0 +1,183 @@
+#include "calibrate/calibrate.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "common/error.h"
+
+namespace bt::calibrate {
+namespace {
+
+constexpr double kStandardGravity = 9.80665;  // g → m/s², the paper's unit for A(t).
+
+double MedianOf(std::vector<double> v) {
+  BT_DEMAND(!v.empty());
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+// Median of the last 10% over the median of the first 20% of a series.
+double RiseFactor(const std::vector<double>& x) {
+  const std::size_t n = x.size();
+  const std::size_t head = std::max<std::size_t>(1, n / 5), tail = std::max<std::size_t>(1, n / 10);
+  const double a = MedianOf(std::vector<double>(x.begin(), x.begin() + head));
+  const double b = MedianOf(std::vector<double>(x.end() - tail, x.end()));
+  return a > 0 ? b / a : 0.0;
+}
+
+std::string Fmt(double v) {
+  std::ostringstream s;
+  s.precision(4);
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+void CalibrateOptions::Validate() const {
+  if (min_snapshots < 4)
+    throw ConfigError("CalibrateOptions::min_snapshots = " + std::to_string(min_snapshots) + "; must be >= 4");
+  if (min_degradation_points < 3)
+    throw ConfigError("CalibrateOptions::min_degradation_points = " +
+                      std::to_string(min_degradation_points) + "; must be >= 3");
+  if (!(min_rise_factor > 1))
+    throw ConfigError("CalibrateOptions::min_rise_factor = " + Fmt(min_rise_factor) + "; must be > 1");
+  trend.Validate();
+  fpt.Validate();
+  indicator_fit.Validate();
+  defect_fit.Validate();
+  twin_map.Validate();
+  weights.Validate();
+}
+
+double DefectWidthAt(const Calibration& c, double t_s) {
+  return std::max(0.0, fit::Evaluate(c.defect_law, t_s - c.fpt_time_s));
+}
+
+Calibration Calibrate(const RunSource& run, const CalibrateOptions& options,
+                      const Progress& progress) {
+  options.Validate();
+  run.Validate();
+  Calibration c;
+  c.run = run;
+  c.notes = run.notes;
+  c.trend = ExtractFeatureTrend(run, options.trend, progress);
+  for (const auto& w : c.trend.warnings) c.notes.push_back("reader: " + w);
+  const auto& snaps = c.trend.snapshots;
+  const std::string where = "'" + run.folder.string() + "'";
+  if (static_cast<long>(snaps.size()) < options.min_snapshots)
+    throw DataError(where + ": only " + std::to_string(snaps.size()) +
+                    " snapshots; calibration needs at least " + std::to_string(options.min_snapshots));
+  for (std::size_t i = 1; i < snaps.size(); ++i)
+    if (!(snaps[i].time_s > snaps[i - 1].time_s))
+      throw DataError(where + ": snapshot times are not increasing: '" + snaps[i - 1].file + "' at " +
+                      Fmt(snaps[i - 1].time_s) + " s is followed by '" + snaps[i].file + "' at " +
+                      Fmt(snaps[i].time_s) + " s");
+
+  // Health indicator: the RMS of the channel that rises most, unless one is named.
+  const auto& channels = snaps.front().channels;
+  double best_rise = -1;
+  for (const auto& ch : channels) {
+    std::vector<double> r;
+    for (const auto& s : snaps) r.push_back(s.Channel(ch.channel).rms_g);
+    const double rise = RiseFactor(r);
+    if (options.channel.empty() ? rise > best_rise : ch.channel == options.channel) {
+      best_rise = rise;
+      c.indicator_channel = ch.channel;
+      c.indicator_g = r;
+    }
+  }
+  if (c.indicator_channel.empty())
+    throw ConfigError("channel '" + options.channel + "' is not in the run (snapshot '" +
+                      snaps.front().file + "')");
+  if (best_rise < options.min_rise_factor)
+    throw DataError(where + ": the trend is flat: the RMS of channel '" + c.indicator_channel +
+                    "' rises by a factor of only " + Fmt(best_rise) +
+                    " from the first 20% to the last 10% of the run (at least " +
+                    Fmt(options.min_rise_factor) + " is needed to fit a degradation law)");
+
+  // First predicting time.
+  c.fpt = fit::DetectFpt(c.indicator_g, options.fpt);
+  if (!c.fpt.found)
+    throw DataError(where + ": no first predicting time: the RMS of channel '" +
+                    c.indicator_channel + "' never leaves its healthy band (" + c.fpt.rule + ")");
+  const std::size_t n = snaps.size(), k0 = c.fpt.index;
+  if (static_cast<int>(n - k0) < options.min_degradation_points)
+    throw DataError(where + ": the FPT is at snapshot '" + snaps[k0].file + "', leaving only " +
+                    std::to_string(n - k0) + " snapshots of degradation (at least " +
+                    std::to_string(options.min_degradation_points) + " are needed)");
+  c.fpt_time_s = snaps[k0].time_s;
+  double ss = 0;
+  for (std::size_t i = 0; i < k0; ++i) ss += c.indicator_g[i] * c.indicator_g[i];
+  c.healthy_rms_g = std::sqrt(ss / std::max<std::size_t>(1, k0));
+  progress.Report("calibrate: FPT at snapshot " + snaps[k0].file + " (t = " + Fmt(c.fpt_time_s) +
+                  " s), healthy RMS " + Fmt(c.healthy_rms_g) + " g, indicator channel '" +
+                  c.indicator_channel + "'");
+
+  // The paper's law on the indicator, from the FPT on.
+  {
+    std::vector<double> t, y;
+    for (std::size_t i = k0; i < n; ++i) {
+      t.push_back(snaps[i].time_s - c.fpt_time_s);
+      y.push_back(c.indicator_g[i] * kStandardGravity);
+    }
+    fit::FitOptions fo = options.indicator_fit;
+    fo.value_unit = "m/s^2";
+    c.indicator_law = fit::FitDegradation(t, y, fo);
+    if (!c.indicator_law.usable)
+      throw SolverError("the degradation law could not be fitted to the RMS trend: " +
+                        c.indicator_law.message);
+  }
+
+  // Twin map at the run's condition, then d(t).
+  TwinMapOptions mo = options.twin_map;
+  mo.seed = options.seed;
+  c.map = BuildTwinMap(TwinParametersForRun(run, &c.notes), c.trend.sample_rate_hz,
+                       c.trend.snapshot_length, c.healthy_rms_g, c.trend.fault_family, mo, progress);
+  for (const auto& note : c.map.notes) c.notes.push_back("twin map: " + note);
+  std::vector<ChannelFeatures> healthy;
+  for (std::size_t i = 0; i < k0; ++i) healthy.push_back(snaps[i].Channel(c.indicator_channel));
+  const FeatureScales scales = HealthyScales(healthy);
+  std::vector<double> t, d;
+  int saturated = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Inversion inv = InvertFeatures(c.map, snaps[i].Channel(c.indicator_channel), scales, options.weights);
+    DefectPoint p;
+    p.index = snaps[i].index;
+    p.time_s = snaps[i].time_s;
+    p.width_m = inv.width_m;
+    p.depth_m = inv.depth_m;
+    p.distance = inv.distance;
+    p.saturated = inv.saturated;
+    saturated += inv.saturated;
+    p.used_in_fit = i >= k0 && inv.width_m > 0 && !inv.saturated;
+    if (p.used_in_fit) {
+      t.push_back(p.time_s - c.fpt_time_s);
+      d.push_back(p.width_m);
+    }
+    c.defect.push_back(p);
+  }
+  if (saturated > 0)
+    c.notes.push_back(std::to_string(saturated) + " snapshot(s) lie beyond the largest defect of the "
+                      "twin map (" + Fmt(c.map.points.back().width_m * 1e3) +
+                      " mm); they are left out of the d(t) fit");
+  if (static_cast<int>(t.size()) < options.min_degradation_points)
+    throw SolverError("the defect trajectory has only " + std::to_string(t.size()) +
+                      " usable points after the FPT (at least " +
+                      std::to_string(options.min_degradation_points) +
+                      " are needed): the twin map does not reproduce the measured indicators");
+  fit::FitOptions fo = options.defect_fit;
+  fo.value_unit = "m";
+  c.defect_law = fit::FitDegradation(t, d, fo);
+  if (!c.defect_law.usable)
+    throw SolverError("the degradation law could not be fitted to the defect trajectory: " +
+                      c.defect_law.message);
+  c.defect_r_squared = c.defect_law.r_squared;
+  c.provenance.seed = options.seed;
+  for (const auto& s : snaps)
+    c.provenance.inputs.push_back({(run.folder / s.file).string(), s.sha256});
+  return c;
+}
+
+}  // namespace bt::calibrate
