@@ -151,7 +151,8 @@ TrendComparison Generate(const Calibration& c, const GenerateOptions& options,
   for (const auto& s : snaps) {
     plan.indices.push_back(s.index);
     plan.times_s.push_back(s.time_s);
-    plan.widths_m.push_back(std::min(DefectWidthAt(c, s.time_s), max_width));
+    // Healthy before the FPT, as calibrate assumes when it sets the noise from that stage.
+    plan.widths_m.push_back(s.time_s < c.fpt_time_s ? 0.0 : std::min(DefectWidthAt(c, s.time_s), max_width));
   }
   TrendComparison cmp;
   cmp.channel = c.indicator_channel;

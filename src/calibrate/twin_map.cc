@@ -30,6 +30,29 @@ LogFeatures Lerp(const LogFeatures& a, const LogFeatures& b, double u) {
           l(a.log_snr, b.log_snr)};
 }
 
+// Monotone cubic (PCHIP, Fritsch–Carlson) slopes of y over a uniform grid: no overshoot
+// between points, so a monotone map stays monotone, and far less interpolation bias than
+// straight lines on the steep part of the map. NaN values make the column fall back to lines.
+std::vector<double> PchipSlopes(const std::vector<double>& y) {
+  const std::size_t n = y.size();
+  std::vector<double> m(n, 0.0);
+  for (double v : y) if (!std::isfinite(v)) return std::vector<double>(n, kNaN);
+  if (n < 2) return m;
+  std::vector<double> d(n - 1);
+  for (std::size_t k = 0; k + 1 < n; ++k) d[k] = y[k + 1] - y[k];
+  m[0] = d[0];
+  m[n - 1] = d[n - 2];
+  for (std::size_t k = 1; k + 1 < n; ++k)
+    m[k] = (d[k - 1] * d[k] <= 0) ? 0.0 : 2.0 / (1.0 / d[k - 1] + 1.0 / d[k]);
+  return m;
+}
+
+double Hermite(double y0, double y1, double m0, double m1, double u) {
+  if (!std::isfinite(m0) || !std::isfinite(m1)) return y0 + u * (y1 - y0);
+  const double u2 = u * u, u3 = u2 * u;
+  return (2 * u3 - 3 * u2 + 1) * y0 + (u3 - 2 * u2 + u) * m0 + (-2 * u3 + 3 * u2) * y1 + (u3 - u2) * m1;
+}
+
 double Median(std::vector<double> v) {
   v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
   if (v.empty()) return kNaN;
@@ -199,40 +222,50 @@ TwinMap BuildTwinMap(twin::TwinParameters base, double fs_hz, long window_sample
   base.noise.gaussian_std_g = map.noise_std_g;
   map.base = base;
 
-  // 2. The grid along the growth path.
-  // A spall cannot be wider than the ball that rolls over it (the twin rejects it).
-  std::vector<double> widths;
-  for (double w : options.path.Widths())
-    if (w < 0.95 * base.geometry.ball_diameter_m) widths.push_back(w);
-  for (std::size_t j = 0; j < widths.size(); ++j) {
-    twin::TwinParameters p = base;
-    if (widths[j] > 0) {
-      p.defect.location = LocationFor(fault_family);
-      p.defect.width_m = widths[j];
-      p.defect.depth_m = options.path.depth_m;
+  // 2. The grid along the growth path: a coarse pass over the whole path finds where the map
+  // stops being one-to-one, then a fine pass covers that range with the full number of sizes.
+  auto run_grid = [&](const std::vector<double>& widths, const std::string& stage) {
+    std::vector<TwinMapPoint> points;
+    for (std::size_t j = 0; j < widths.size(); ++j) {
+      twin::TwinParameters p = base;
+      if (widths[j] > 0) {
+        p.defect.location = LocationFor(fault_family);
+        p.defect.width_m = widths[j];
+        p.defect.depth_m = options.path.depth_m;
+      }
+      TwinMapPoint pt = window_features(simulate(p, options.seed + 1000 + j));
+      pt.width_m = widths[j];
+      pt.depth_m = widths[j] > 0 ? FeltDepth(base.geometry, widths[j], options.path.depth_m) : 0.0;
+      points.push_back(pt);
+      progress.Step("calibrate: twin map, " + stage, static_cast<long>(j + 1), static_cast<long>(widths.size()));
     }
-    TwinMapPoint pt = window_features(simulate(p, options.seed + 1000 + j));
-    pt.width_m = widths[j];
-    pt.depth_m = widths[j] > 0 ? FeltDepth(base.geometry, widths[j], options.path.depth_m) : 0.0;
-    map.points.push_back(pt);
-    progress.Step("calibrate: twin map simulations", static_cast<long>(j + 1),
-                  static_cast<long>(widths.size()));
-  }
-  // The inversion needs a one-to-one map. In this model the RMS stops growing once the spall
-  // is so wide that the ball loses contact gradually (the entry ramp lengthens with the width),
-  // so the path ends at the first size after which the RMS falls by more than 10% (noise moves
-  // neighbouring points by about 1%); larger spalls are reported as saturated.
-  std::size_t peak = 0;
-  for (std::size_t j = 1; j < map.points.size(); ++j) {
-    if (map.points[j].rms_g > map.points[peak].rms_g) peak = j;
-    else if (map.points[j].rms_g < 0.9 * map.points[peak].rms_g) break;
-  }
-  if (peak + 1 < map.points.size()) {
-    map.notes.push_back("the twin's RMS peaks at a width of " + std::to_string(map.points[peak].width_m * 1e3) +
-                        " mm and falls beyond it; the map ends there (" +
-                        std::to_string(map.points.size() - peak - 1) + " larger sizes dropped)");
-    map.points.resize(std::max<std::size_t>(peak + 1, 2));
-  }
+    return points;
+  };
+  // In this model the RMS stops growing once the spall is so wide that the ball loses contact
+  // gradually (the entry ramp lengthens with the width): the one-to-one range ends at the first
+  // size after which the RMS falls by more than 10% (noise moves neighbours by about 1%).
+  auto peak_of = [](const std::vector<TwinMapPoint>& pts) {
+    std::size_t peak = 0;
+    for (std::size_t j = 1; j < pts.size(); ++j) {
+      if (pts[j].rms_g > pts[peak].rms_g) peak = j;
+      else if (pts[j].rms_g < 0.9 * pts[peak].rms_g) break;
+    }
+    return std::max<std::size_t>(peak, 1);
+  };
+  // A spall cannot be wider than the ball that rolls over it (the twin rejects it).
+  std::vector<double> coarse;
+  for (double w : options.path.Widths())
+    if (w < 0.95 * base.geometry.ball_diameter_m) coarse.push_back(w);
+  const std::vector<TwinMapPoint> first = run_grid(coarse, "coarse pass");
+  const std::size_t peak = peak_of(first);
+  const double top = first[peak].width_m;
+  if (peak + 1 < first.size())
+    map.notes.push_back("the twin's RMS peaks at a width of about " + std::to_string(top * 1e3) +
+                        " mm and falls beyond it; the map ends there");
+  GrowthPath fine = options.path;
+  fine.max_width_m = top;
+  map.points = fine.max_width_m > fine.min_width_m ? run_grid(fine.Widths(), "fine pass") : first;
+  map.points.resize(std::min(map.points.size(), peak_of(map.points) + 1));
   return map;
 }
 
@@ -277,16 +310,34 @@ Inversion InvertFeatures(const TwinMap& map, const ChannelFeatures& m, const Fea
     return wsum > 0 ? num / wsum : std::numeric_limits<double>::infinity();
   };
 
-  constexpr int kSub = 50;  // Sub-steps between grid points.
+  // Points 1.. lie on a geometric grid, i.e. uniform in log width: interpolate there with
+  // PCHIP in (log width, log feature); from the healthy point to the first size, with lines.
+  const int last = static_cast<int>(grid.size()) - 1;
+  auto column = [&](double LogFeatures::*f) {
+    std::vector<double> y;
+    for (int k = 1; k <= last; ++k) y.push_back(grid[k].*f);
+    std::vector<double> m = PchipSlopes(y);
+    m.insert(m.begin(), kNaN);
+    return m;
+  };
+  const std::vector<double> m_rms = column(&LogFeatures::log_rms), m_peak = column(&LogFeatures::log_peak),
+                            m_kurt = column(&LogFeatures::log_kurtosis), m_snr = column(&LogFeatures::log_snr);
+  auto at = [&](int j, double u) {
+    if (j == 0) return Lerp(grid[0], grid[1], u);
+    return LogFeatures{Hermite(grid[j].log_rms, grid[j + 1].log_rms, m_rms[j], m_rms[j + 1], u),
+                       Hermite(grid[j].log_peak, grid[j + 1].log_peak, m_peak[j], m_peak[j + 1], u),
+                       Hermite(grid[j].log_kurtosis, grid[j + 1].log_kurtosis, m_kurt[j], m_kurt[j + 1], u),
+                       Hermite(grid[j].log_snr, grid[j + 1].log_snr, m_snr[j], m_snr[j + 1], u)};
+  };
+  constexpr int kSub = 100;  // Sub-steps between grid points.
   Inversion best;
   best.distance = std::numeric_limits<double>::infinity();
   double best_u = 0;
-  const int last = static_cast<int>(grid.size()) - 1;
   for (int j = 0; j < last; ++j) {
     for (int s = 0; s <= kSub; ++s) {
       if (s == kSub && j + 1 < last) continue;  // The next segment starts there.
       const double u = double(s) / kSub;
-      const double d = distance(Lerp(grid[j], grid[j + 1], u));
+      const double d = distance(at(j, u));
       if (d < best.distance) {
         best.distance = d;
         best_u = j + u;

@@ -236,7 +236,15 @@ class FemtoReader final : public Reader {
                           ": non-numeric value \"" + std::string(f) + "\"");
       }
       const double clock = FemtoClock(v[0], v[1], v[2], v[3], refs[i].path, 1);
-      if (i > 0 && clock + day_offset < previous) day_offset += kSecondsPerDay;
+      if (i > 0 && clock + day_offset < previous) {
+        // Midnight wrap-around moves the clock back by most of a day; a smaller step back means
+        // the files are out of time order, which no ordering by file number can fix.
+        const double back = previous - (clock + day_offset);
+        if (back < 0.5 * kSecondsPerDay)
+          throw DataError(Quote(refs[i].path) + " line 1: time goes backwards by " + std::to_string(back) +
+                          " s from " + Quote(refs[i - 1].path) + "; snapshot times must increase with the file number");
+        day_offset += kSecondsPerDay;
+      }
       previous = clock + day_offset;
       if (i == 0) first = previous;
       refs[i].time_s = previous - first;
