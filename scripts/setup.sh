@@ -7,7 +7,7 @@ PACKAGES=(
   build-essential cmake pkg-config git
   libceres-dev libeigen3-dev libnlopt-cxx-dev libfftw3-dev libcli11-dev nlohmann-json3-dev
   libmatio-dev libsundials-dev libgtest-dev libgmock-dev libbenchmark-dev
-  python3-numpy python3-scipy python3-pandas
+  python3-numpy python3-scipy python3-pandas time bc
 )
 
 SUDO=""

@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
                  "Samples per synthetic snapshot (default: the dataset's)")->check(CLI::Range(256L, 1L << 22));
   app.add_flag("--quiet", job.quiet, "No progress on stderr");
   BT_CLI_PARSE(app, argc, argv);
+  bt::app::KeepLargeBuffersOutOfHeap();
   if (!dataset.empty()) {
     job.dataset = dataset[0];
     job.run_id = dataset[1];

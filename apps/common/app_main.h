@@ -3,6 +3,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <malloc.h>
 
 #include <cstdio>
 #include <exception>
@@ -11,6 +12,12 @@
 #include "common/error.h"
 
 namespace bt::app {
+
+/// Streaming a long run allocates and frees one large snapshot buffer after another. glibc's
+/// dynamic mmap threshold then moves those buffers onto the heap, where fragmentation makes the
+/// peak memory grow with the number of snapshots (48 MiB at 113 snapshots, 100 MiB at 339).
+/// A fixed threshold keeps them in mmap, so peak memory stays flat (docs/performance.md).
+inline void KeepLargeBuffersOutOfHeap() { mallopt(M_MMAP_THRESHOLD, 64 * 1024); }
 
 /// Runs `body` and turns exceptions into an error line on stderr and a non-zero exit code.
 inline int RunMain(const char* tool, const std::function<void()>& body) {

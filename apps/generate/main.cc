@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   app.add_option("--threads", job.threads, "Worker threads")->check(CLI::Range(1, 64));
   app.add_flag("--quiet", job.quiet, "No progress on stderr");
   BT_CLI_PARSE(app, argc, argv);
+  bt::app::KeepLargeBuffersOutOfHeap();
   job.command_line = bt::JoinCommandLine(argc, argv);
   return bt::app::RunMain("generate", [&] { bt::calibrate::RunGenerateJob(job); });
 }

@@ -46,8 +46,9 @@ bool SameTime(double a, double b) {
 
 // CV_NORMAL: on the twin (6205, outer race, output at the internal rate 4 × 25.6 kHz) CVODE
 // takes ~1.4 internal steps per sample, so few samples share a step and CV_ONE_STEP + GetDky
-// saves nothing; it measured ~2% slower (bench/twin/RESULTS.md). CV_NORMAL also lets CVODE
-// enforce max_steps itself.
+// saves nothing: both modes cost the same within the benchmark's noise (±3%,
+// bench/twin/RESULTS.md). CV_NORMAL is the simpler loop and lets CVODE enforce max_steps
+// itself.
 CvodeOutputMode DefaultCvodeOutputMode() { return CvodeOutputMode::kNormal; }
 
 IntegratorStats IntegrateCvode(const OdeSystem& system, double t0, double dt_out, long n,

@@ -1,0 +1,2 @@
+add_executable(bench_calibrate_make_run make_run.cc)
+target_link_libraries(bench_calibrate_make_run PRIVATE bt_calibrate)
