@@ -26,6 +26,15 @@ double RiseFactor(const std::vector<double>& x) {
   return a > 0 ? b / a : 0.0;
 }
 
+// Fits the law to (t, y), or throws SolverError naming what was being fitted.
+fit::DegradationFit FitLaw(const std::vector<double>& t, const std::vector<double>& y, fit::FitOptions o,
+                           const std::string& unit, const std::string& what) {
+  o.value_unit = unit;
+  fit::DegradationFit f = fit::FitDegradation(t, y, o);
+  if (!f.usable) throw SolverError("the degradation law could not be fitted to " + what + ": " + f.message);
+  return f;
+}
+
 std::string Fmt(double v) {
   std::ostringstream s;
   s.precision(4);
@@ -122,12 +131,7 @@ Calibration Calibrate(const RunSource& run, const CalibrateOptions& options,
       t.push_back(snaps[i].time_s - c.fpt_time_s);
       y.push_back(c.indicator_g[i] * kStandardGravity);
     }
-    fit::FitOptions fo = options.indicator_fit;
-    fo.value_unit = "m/s^2";
-    c.indicator_law = fit::FitDegradation(t, y, fo);
-    if (!c.indicator_law.usable)
-      throw SolverError("the degradation law could not be fitted to the RMS trend: " +
-                        c.indicator_law.message);
+    c.indicator_law = FitLaw(t, y, options.indicator_fit, "m/s^2", "the RMS trend");
   }
 
   // Twin map at the run's condition, then d(t).
@@ -167,12 +171,7 @@ Calibration Calibrate(const RunSource& run, const CalibrateOptions& options,
                       " usable points after the FPT (at least " +
                       std::to_string(options.min_degradation_points) +
                       " are needed): the twin map does not reproduce the measured indicators");
-  fit::FitOptions fo = options.defect_fit;
-  fo.value_unit = "m";
-  c.defect_law = fit::FitDegradation(t, d, fo);
-  if (!c.defect_law.usable)
-    throw SolverError("the degradation law could not be fitted to the defect trajectory: " +
-                      c.defect_law.message);
+  c.defect_law = FitLaw(t, d, options.defect_fit, "m", "the defect trajectory");
   c.defect_r_squared = c.defect_law.r_squared;
   c.provenance.seed = options.seed;
   for (const auto& s : snaps)

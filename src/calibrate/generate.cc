@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "calibrate/report.h"
+#include "calibrate/twin_map.h"
 #include "common/atomic_file.h"
 #include "common/error.h"
 #include "common/provenance.h"
@@ -18,12 +19,6 @@
 
 namespace bt::calibrate {
 namespace {
-
-twin::DefectLocation LocationOf(const std::string& family) {
-  if (family == "bpfi") return twin::DefectLocation::kInnerRace;
-  if (family == "bsf_2x") return twin::DefectLocation::kBall;
-  return twin::DefectLocation::kOuterRace;
-}
 
 // SplitMix64 finaliser: decorrelates per-snapshot seeds derived from (seed, index).
 std::uint64_t MixSeed(std::uint64_t seed, long index) {
@@ -82,7 +77,7 @@ void WriteTwinRun(const RunPlan& plan, const std::filesystem::path& out_dir, std
       try {
         twin::TwinParameters p = plan.base;
         if (plan.widths_m[k] > 0) {
-          p.defect.location = LocationOf(plan.fault_family);
+          p.defect.location = DefectLocationFor(plan.fault_family);
           p.defect.width_m = plan.widths_m[k];
           p.defect.depth_m = plan.growth_depth_m;
         } else {

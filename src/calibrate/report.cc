@@ -143,9 +143,7 @@ void WriteCalibrationReport(const Calibration& c, const std::filesystem::path& d
     auto twin_at = [&](double width) {
       twin::TwinParameters p = c.map.base;
       if (width > 0) {
-        p.defect.location = c.trend.fault_family == "bpfi"     ? twin::DefectLocation::kInnerRace
-                            : c.trend.fault_family == "bsf_2x" ? twin::DefectLocation::kBall
-                                                               : twin::DefectLocation::kOuterRace;
+        p.defect.location = DefectLocationFor(c.trend.fault_family);
         p.defect.width_m = width;
         p.defect.depth_m = c.map.growth_depth_m;
       }

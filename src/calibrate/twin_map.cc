@@ -67,12 +67,6 @@ double RobustSpread(const std::vector<double>& v) {
   return 1.4826 * Median(dev);
 }
 
-twin::DefectLocation LocationFor(const std::string& family) {
-  if (family == "bpfi") return twin::DefectLocation::kInnerRace;
-  if (family == "bsf_2x") return twin::DefectLocation::kBall;
-  return twin::DefectLocation::kOuterRace;
-}
-
 }  // namespace
 
 void GrowthPath::Validate() const {
@@ -131,6 +125,12 @@ twin::TwinParameters TwinParametersForRun(const RunSource& run, std::vector<std:
   p.noise.gaussian_std_g = 0;
   p.noise.bandlimited_psd_g2_per_hz = 0;
   return p;
+}
+
+twin::DefectLocation DefectLocationFor(const std::string& family) {
+  if (family == "bpfi") return twin::DefectLocation::kInnerRace;
+  if (family == "bsf_2x") return twin::DefectLocation::kBall;
+  return twin::DefectLocation::kOuterRace;
 }
 
 double FeltDepth(const ingest::BearingGeometry& g, double width_m, double depth_m) {
@@ -229,7 +229,7 @@ TwinMap BuildTwinMap(twin::TwinParameters base, double fs_hz, long window_sample
     for (std::size_t j = 0; j < widths.size(); ++j) {
       twin::TwinParameters p = base;
       if (widths[j] > 0) {
-        p.defect.location = LocationFor(fault_family);
+        p.defect.location = DefectLocationFor(fault_family);
         p.defect.width_m = widths[j];
         p.defect.depth_m = options.path.depth_m;
       }

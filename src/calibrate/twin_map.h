@@ -68,6 +68,9 @@ struct TwinMap {
 /// speed and load from the run; the failed element's defect location. No noise.
 twin::TwinParameters TwinParametersForRun(const RunSource& run, std::vector<std::string>* notes);
 
+/// Where the defect of a fault family sits: bpfi → inner race, bsf_2x → ball, else outer race.
+twin::DefectLocation DefectLocationFor(const std::string& fault_family);
+
 /// Felt depth of a spall of width B for the path's true depth.
 double FeltDepth(const ingest::BearingGeometry& g, double width_m, double depth_m);
 

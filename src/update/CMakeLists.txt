@@ -1,0 +1,8 @@
+bt_library(update
+  SOURCES
+    residual.cc
+    effects.cc
+    update.cc
+    report.cc
+  DEPS bt_twin bt_signal bt_ingest bt_fit bt_common NLopt::nlopt Ceres::ceres
+       nlohmann_json::nlohmann_json)
