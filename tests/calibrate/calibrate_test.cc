@@ -100,6 +100,14 @@ TEST_F(KnownTruth, TrajectoryWithin10Percent) {
   EXPECT_GE(checked, 8);
 }
 
+// The same run and seed give a bit-identical calibration.
+TEST_F(KnownTruth, Deterministic) {
+  CalibrateOptions o;
+  o.seed = 5;
+  const Calibration again = Calibrate(calibration_->run, o, Progress(true));
+  EXPECT_EQ(ToJson(again).dump(), ToJson(*calibration_).dump());
+}
+
 // Export and re-import keep what generate needs, and the export matches the published schema.
 TEST_F(KnownTruth, JsonRoundTripAndSchema) {
   const Calibration& c = *calibration_;
