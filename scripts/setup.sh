@@ -6,7 +6,7 @@ set -euo pipefail
 PACKAGES=(
   build-essential cmake pkg-config git
   libceres-dev libeigen3-dev libnlopt-cxx-dev libfftw3-dev libcli11-dev nlohmann-json3-dev
-  libmatio-dev libsundials-dev libgtest-dev libgmock-dev libbenchmark-dev
+  libmatio-dev zlib1g-dev libsundials-dev libgtest-dev libgmock-dev libbenchmark-dev
   python3-numpy python3-scipy python3-pandas time bc
 )
 

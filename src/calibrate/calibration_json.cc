@@ -306,6 +306,12 @@ Calibration CalibrationFromJson(const json& j, const std::string& source) {
     for (const auto& in : pv.at("inputs"))
       c.provenance.inputs.push_back({in.at("path").get<std::string>(), in.at("sha256").get<std::string>()});
     for (const auto& n : j.at("notes")) c.notes.push_back(n.get<std::string>());
+    // ToJson, generate and the report index snapshots[fpt.index]; refuse what would overrun.
+    if (!c.trend.snapshots.empty() && c.fpt.index >= c.trend.snapshots.size())
+      throw DataError("'" + source + "': fpt.index = " + std::to_string(c.fpt.index) + " but there are only " +
+                      std::to_string(c.trend.snapshots.size()) + " snapshots");
+    if (c.trend.snapshots.empty() && c.fpt.index != 0)
+      throw DataError("'" + source + "': fpt.index = " + std::to_string(c.fpt.index) + " but there are no snapshots");
     return c;
   } catch (const json::exception& e) {
     throw DataError("'" + source + "': " + e.what());
@@ -322,7 +328,7 @@ Calibration LoadCalibration(const std::filesystem::path& path) {
   json j;
   try {
     j = json::parse(text.str());
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for 1e999.
     throw DataError("'" + path.string() + "' is not valid JSON: " + e.what());
   }
   return CalibrationFromJson(j, path.string());

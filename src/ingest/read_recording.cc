@@ -39,6 +39,8 @@ void ReadOptions::Validate() const {
                       "; must be >= 0 (0 = the format's rate)");
   if (max_rows < 1)
     throw ConfigError("ReadOptions::max_rows = " + std::to_string(max_rows) + "; must be >= 1");
+  if (max_snapshots < 1)
+    throw ConfigError("ReadOptions::max_snapshots = " + std::to_string(max_snapshots) + "; must be >= 1");
 }
 
 std::vector<SnapshotRef> Reader::ListRun(const fs::path& dir) const {
@@ -135,7 +137,12 @@ void ForEachSnapshot(const fs::path& folder, Format format, const ReadOptions& o
                      const std::function<void(const SnapshotRef&, Recording&&)>& visit) {
   options.Validate();
   const auto reader = MakeReader(format);
-  for (const SnapshotRef& ref : reader->ListRun(folder)) {
+  const std::vector<SnapshotRef> refs = reader->ListRun(folder);
+  if (refs.size() > options.max_snapshots)
+    throw DataError("run folder '" + folder.string() + "' holds " + std::to_string(refs.size()) +
+                    " snapshot files, more than ReadOptions::max_snapshots = " +
+                    std::to_string(options.max_snapshots));
+  for (const SnapshotRef& ref : refs) {
     Recording recording = reader->Read(ref.path, options);
     recording.time_s = ref.time_s;
     visit(ref, std::move(recording));

@@ -28,6 +28,8 @@ struct ReadOptions {
   double sample_rate_hz = 0;            ///< 0 = the format's/catalog's rate; else override.
   std::string channel;                  ///< "" = all channels; else only this one.
   std::size_t max_rows = 50'000'000;    ///< Refuse absurd inputs with a clear error.
+  /// ForEachSnapshot refuses run folders with more snapshot files (largest real run: 4448).
+  std::size_t max_snapshots = 100'000;
   void Validate() const;                ///< Throws ConfigError naming the bad field.
 };
 

@@ -55,7 +55,11 @@ TwinParameters ResolveParameters(const SimulateCommand& c) {
     } catch (const nlohmann::json::exception& e) {
       throw DataError(c.params_path->string() + ": not valid JSON: " + e.what());
     }
-    p = j.get<TwinParameters>();
+    try {
+      p = j.get<TwinParameters>();
+    } catch (const ConfigError& e) {
+      throw ConfigError("'" + c.params_path->string() + "': " + e.what());
+    }
   } else {
     p = DefaultTwinParameters(c.bearing);
   }

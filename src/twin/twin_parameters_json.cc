@@ -1,5 +1,8 @@
 #include "twin/twin_parameters_json.h"
 
+#include <limits>
+#include <type_traits>
+
 #include <algorithm>
 #include <set>
 #include <string>
@@ -68,7 +71,20 @@ void RequireExactKeys(const json& j, const std::vector<std::string>& keys,
 
 template <class T>
 void Read(const json& j, const char* key, T* out) {
-  *out = j.at(key).get<T>();
+  const json& v = j.at(key);
+  if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
+    // get<int>() of 1e30 or 9.5 would convert silently (or with undefined behaviour).
+    if (!v.is_number_integer() || v.get<long long>() < std::numeric_limits<T>::min() ||
+        (v.is_number_unsigned() ? v.get<unsigned long long>() > static_cast<unsigned long long>(std::numeric_limits<T>::max())
+                                : v.get<long long>() > static_cast<long long>(std::numeric_limits<T>::max())))
+      throw ConfigError(std::string("TwinParameters JSON: key \"") + key + "\" = " + v.dump() +
+                        "; must be an integer in range");
+  }
+  try {
+    *out = v.get<T>();
+  } catch (const json::exception& e) {
+    throw ConfigError(std::string("TwinParameters JSON: key \"") + key + "\": " + e.what());
+  }
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 
 #include <matio.h>
 
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <memory>

@@ -27,6 +27,11 @@ std::string Printable(std::string_view cell) {
 
 bool IsBlank(char c) { return c == ' ' || c == '\t'; }
 
+// No row of a supported format comes near this (XJTU ~40 bytes, IMS ~100, a header ~60); a
+// longer line is not a table row. Splitting such a line into fields would allocate 16 bytes per
+// separator (a 1 GB line of commas asks for 16 GB), so it is refused first.
+constexpr std::size_t kMaxLineBytes = std::size_t{1} << 16;
+
 // Cursor over one line; `sep` == 0 means whitespace-separated.
 struct LineParser {
   const char* p;
@@ -111,6 +116,9 @@ CsvTable ParseCsv(std::string_view text, const std::filesystem::path& file, cons
     if (!line->empty() && line->back() == '\r') line->remove_suffix(1);
     p = nl ? nl + 1 : end;
     ++line_no;
+    if (line->size() > kMaxLineBytes)
+      Fail(file, line_no, 0, "line is " + std::to_string(line->size()) + " bytes long, more than the " +
+                                 std::to_string(kMaxLineBytes) + " bytes a row can have; is this a table?");
     return true;
   };
   auto rest_is_blank = [&]() {

@@ -4,7 +4,10 @@
 #include <cstdint>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <mutex>
+
+#include <zlib.h>
 
 #include "common/error.h"
 
@@ -36,8 +39,216 @@ std::uint32_t Le32(const unsigned char* b) {
   return b[0] | (b[1] << 8) | (b[2] << 16) | (static_cast<std::uint32_t>(b[3]) << 24);
 }
 
+// ---------------------------------------------------------------------------------------------
+// Structural pre-check of the MAT v5 element tree, before matio sees the file.
+//
+// matio sizes its allocations from the dimensions a file declares (a struct array's
+// nelems x nfields, a numeric array's nelems x element size) before it knows whether the file
+// holds that much, so a corrupt or hostile header makes it ask for gigabytes or exabytes
+// (found by fuzz/fuzz_cwru_mat and fuzz_paderborn_mat). Here every miMATRIX is walked and
+// its declared element count is compared with the bytes that are really there; compressed
+// variables are inflated first, up to kMaxInflatedBytes.
+
+constexpr std::uint32_t kMiInt32 = 5, kMiUint32 = 6, kMiMatrix = 14, kMiCompressed = 15;
+constexpr int kMaxNesting = 32;
+/// A compressed variable may not inflate to more than this (1 GiB; the largest real file,
+/// Paderborn, inflates to ~7 MB).
+constexpr std::size_t kMaxInflatedBytes = std::size_t{1} << 30;
+
+std::size_t MiTypeSize(std::uint32_t type) {
+  switch (type) {
+    case 1: case 2: case 16: return 1;       // miINT8, miUINT8, miUTF8
+    case 3: case 4: case 17: return 2;       // miINT16, miUINT16, miUTF16
+    case 5: case 6: case 7: case 18: return 4;  // miINT32, miUINT32, miSINGLE, miUTF32
+    case 9: case 12: case 13: return 8;      // miDOUBLE, miINT64, miUINT64
+    default: return 0;
+  }
+}
+
+struct MatElement {
+  std::uint32_t type = 0;
+  std::uint64_t nbytes = 0;
+  const unsigned char* data = nullptr;
+};
+
+std::uint64_t LeftOf(const unsigned char* p, const unsigned char* end) {
+  return static_cast<std::uint64_t>(end - p);
+}
+
+class MatTreeCheck {
+ public:
+  explicit MatTreeCheck(const std::filesystem::path& file) : file_(file) {}
+
+  // Checks one top-level element (tag included) held in [p, end).
+  void TopLevel(const unsigned char* p, const unsigned char* end, int element) {
+    MatElement e;
+    const std::string where = "data element " + std::to_string(element);
+    if (!Next(&p, end, &e)) Fail(where, "has a tag that does not fit the file");
+    if (e.type == kMiCompressed) {
+      const std::string inflated = Inflate(e, where);
+      const auto* q = reinterpret_cast<const unsigned char*>(inflated.data());
+      MatElement inner;
+      if (!Next(&q, q + inflated.size(), &inner)) Fail(where, "inflates to a truncated element");
+      if (inner.type == kMiMatrix) Matrix(inner, "", 0);
+    } else if (e.type == kMiMatrix) {
+      Matrix(e, "", 0);
+    }
+  }
+
+ private:
+  [[noreturn]] void Fail(const std::string& where, const std::string& what) const {
+    throw DataError(Quote(file_) + ": " + where + " " + what);
+  }
+
+  // Reads the tag at *p (normal or small-element form); false if it does not fit in [*p, end).
+  static bool Next(const unsigned char** p, const unsigned char* end, MatElement* e) {
+    if (end - *p < 8) return false;
+    const std::uint32_t w0 = Le32(*p);
+    std::uint64_t total;
+    if ((w0 >> 16) != 0) {  // Small data element: type and size share the first word.
+      e->type = w0 & 0xFFFF;
+      e->nbytes = w0 >> 16;
+      e->data = *p + 4;
+      if (e->nbytes > 4) return false;
+      total = 8;
+    } else {
+      e->type = w0;
+      e->nbytes = Le32(*p + 4);
+      e->data = *p + 8;
+      if (e->nbytes > static_cast<std::uint64_t>(end - e->data)) return false;
+      total = 8 + e->nbytes;
+      if (e->type != kMiCompressed) total = (total + 7) / 8 * 8;
+    }
+    *p += std::min<std::uint64_t>(total, static_cast<std::uint64_t>(end - *p));
+    return true;
+  }
+
+  std::string Inflate(const MatElement& e, const std::string& where) const {
+    z_stream z{};
+    if (inflateInit(&z) != Z_OK) Fail(where, "cannot be decompressed (zlib init failed)");
+    z.next_in = const_cast<Bytef*>(e.data);
+    z.avail_in = static_cast<uInt>(std::min<std::uint64_t>(e.nbytes, std::numeric_limits<uInt>::max()));
+    std::string out;
+    int rc = Z_OK;
+    while (rc == Z_OK) {
+      if (out.size() >= kMaxInflatedBytes) {
+        inflateEnd(&z);
+        Fail(where, "inflates to more than " + std::to_string(kMaxInflatedBytes) + " bytes");
+      }
+      const std::size_t old = out.size();
+      out.resize(std::min(kMaxInflatedBytes, std::max<std::size_t>(4096, old * 2)));
+      z.next_out = reinterpret_cast<Bytef*>(out.data() + old);
+      z.avail_out = static_cast<uInt>(out.size() - old);
+      rc = inflate(&z, Z_NO_FLUSH);
+      out.resize(out.size() - z.avail_out);
+      if (rc == Z_BUF_ERROR) break;  // No progress: the stream ended early (truncated).
+    }
+    inflateEnd(&z);
+    if (rc != Z_STREAM_END && rc != Z_BUF_ERROR)
+      Fail(where, "holds corrupt compressed data (zlib: " + std::string(z.msg ? z.msg : "error") + ")");
+    return out;
+  }
+
+  // A miMATRIX whose content is e.data[0, e.nbytes); `name` is its path for messages.
+  void Matrix(const MatElement& e, const std::string& path, int depth) {
+    if (depth > kMaxNesting) Fail("variable '" + path + "'", "is nested more than 32 levels deep");
+    if (e.nbytes == 0) return;  // An empty matrix (e.g. an empty cell element).
+    const unsigned char* p = e.data;
+    const unsigned char* const end = e.data + e.nbytes;
+    const std::string where_top = path.empty() ? "a variable" : "variable '" + path + "'";
+    MatElement flags, dims, name;
+    if (!Next(&p, end, &flags) || flags.type != kMiUint32 || flags.nbytes != 8)
+      Fail(where_top, "has no array flags");
+    const unsigned mx_class = flags.data[0];
+    const bool complex = (flags.data[1] & 0x08) != 0;
+    if (!Next(&p, end, &dims) || dims.type != kMiInt32 || dims.nbytes < 8 || dims.nbytes % 4 != 0)
+      Fail(where_top, "has no valid dimensions");
+    if (!Next(&p, end, &name)) Fail(where_top, "has no name");
+    std::string var = path;
+    if (var.empty()) {
+      var.assign(reinterpret_cast<const char*>(name.data), name.nbytes);
+      var = var.substr(0, var.find('\0'));
+    }
+    const std::string where = "variable '" + var + "'";
+    if (mx_class == 5) {
+      // Sparse: dims are the logical size, not storage. matio sizes ir/data from nzmax (the
+      // second word of the flags); every sub-element must also fit its parent.
+      const std::uint32_t nzmax = Le32(flags.data + 4);
+      if (nzmax > LeftOf(p, end) / 4) Fail(where, "declares nzmax = " + std::to_string(nzmax) +
+                                                    " but holds only " + std::to_string(LeftOf(p, end)) + " bytes");
+      for (MatElement part; p < end;)
+        if (!Next(&p, end, &part)) Fail(where, "has a sub-element that does not fit the variable");
+      return;
+    }
+    // Element count, refusing negative dimensions and overflow.
+    std::uint64_t nelems = 1;
+    std::string shape;
+    for (std::uint64_t i = 0; i < dims.nbytes / 4; ++i) {
+      const auto d = static_cast<std::int32_t>(Le32(dims.data + 4 * i));
+      shape += (i ? "x" : "") + std::to_string(d);
+      if (d < 0) Fail(where, "has a negative dimension (" + shape + ")");
+      if (d != 0 && nelems > (std::uint64_t{1} << 62) / static_cast<std::uint64_t>(d))
+        Fail(where, "declares an absurd size (" + shape + "...)");
+      nelems *= static_cast<std::uint64_t>(d);
+    }
+    const auto left = [&] { return static_cast<std::uint64_t>(end - p); };
+    auto too_big = [&](const std::string& what) {
+      Fail(where, "declares " + shape + " = " + std::to_string(nelems) + " elements but holds only " + what +
+                      " (corrupt header or truncated file)");
+    };
+    if (mx_class == 4 || (mx_class >= 6 && mx_class <= 15)) {  // char and numeric
+      for (int part = 0; part < (complex ? 2 : 1); ++part) {
+        if (nelems == 0 && p == end) return;  // An empty array may omit its data elements.
+        MatElement data;
+        // Even an empty array's data element must fit: matio reads what the tag declares.
+        if (!Next(&p, end, &data)) Fail(where, "has a data element that does not fit the variable");
+        const std::size_t size = MiTypeSize(data.type);
+        if (size == 0) Fail(where, "has data of unknown MAT type " + std::to_string(data.type));
+        if (nelems > data.nbytes / size) too_big(std::to_string(data.nbytes) + " bytes of data");
+      }
+      return;
+    }
+    if (mx_class != 1 && mx_class != 2 && mx_class != 3) return;  // function handles, opaque: leave.
+    std::vector<std::string> fields;
+    if (mx_class == 3) {  // Object: class name first.
+      MatElement class_name;
+      if (!Next(&p, end, &class_name)) Fail(where, "has no class name");
+    }
+    if (mx_class != 1) {
+      MatElement len_el, names_el;
+      if (!Next(&p, end, &len_el) || len_el.type != kMiInt32 || len_el.nbytes != 4)
+        Fail(where, "has no field name length");
+      const std::uint32_t len = Le32(len_el.data);
+      if (!Next(&p, end, &names_el)) Fail(where, "has no field names");
+      const std::uint64_t nfields = len == 0 ? 0 : names_el.nbytes / len;
+      if (nelems == 0 || nfields == 0) return;
+      if (nfields > left() / 8) too_big(std::to_string(left()) + " bytes for its fields");
+      for (std::uint64_t f = 0; f < nfields; ++f) {
+        std::string n(reinterpret_cast<const char*>(names_el.data + f * len), len);
+        fields.push_back(n.substr(0, n.find('\0')));
+      }
+    }
+    const std::uint64_t per = mx_class == 1 ? 1 : fields.size();
+    if (nelems > left() / 8 / per) too_big(std::to_string(left()) + " bytes for its " +
+                                          (mx_class == 1 ? "cells" : "fields"));
+    for (std::uint64_t i = 0; i < nelems; ++i) {
+      for (std::uint64_t f = 0; f < per; ++f) {
+        const std::string child = var + (nelems > 1 ? "(" + std::to_string(i + 1) + ")" : "") +
+                                  (mx_class == 1 ? "{" + std::to_string(i + 1) + "}" : "." + fields[f]);
+        MatElement c;
+        if (!Next(&p, end, &c) || c.type != kMiMatrix)
+          Fail("variable '" + child + "'", "is missing or truncated");
+        Matrix(c, child, depth + 1);
+      }
+    }
+  }
+
+  const std::filesystem::path& file_;
+};
+
 // Checks the 128-byte header and walks the top-level data elements, so that a truncated file
-// is reported as such (matio would read a short array or fail with an unrelated message).
+// is reported as such (matio would read a short array or fail with an unrelated message), and
+// checks each variable's tree with MatTreeCheck.
 void CheckHeaderAndLength(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw DataError("cannot open " + Quote(file) + ": " + std::strerror(errno));
@@ -76,6 +287,14 @@ void CheckHeaderAndLength(const std::filesystem::path& file) {
       throw DataError(Quote(file) + " is truncated: data element " + std::to_string(element) +
                       " at byte " + std::to_string(offset) + " declares " + std::to_string(nbytes) +
                       " bytes but the file ends at byte " + std::to_string(size));
+    if (type == kMiCompressed || type == kMiMatrix) {
+      // Bounded by the file size, which the check above has just established.
+      std::string bytes(static_cast<std::size_t>(8 + nbytes), '\0');
+      in.seekg(static_cast<std::streamoff>(offset));
+      in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+      const auto* b = reinterpret_cast<const unsigned char*>(bytes.data());
+      MatTreeCheck(file).TopLevel(b, b + bytes.size(), element);
+    }
     offset = next;
   }
 }

@@ -1,0 +1,130 @@
+// Shared helpers of the hardening tests: scratch folders, raw file writes, running a CLI of
+// BT_BIN_DIR with its exit code and output, and listing what a run left behind.
+#pragma once
+
+#include <gtest/gtest.h>
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+extern char** environ;
+
+namespace bt::hardening {
+
+namespace fs = std::filesystem;
+
+/// A fresh folder under the temp folder, named after the test, removed at the end.
+class TempDir {
+ public:
+  TempDir() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    std::string name = "bt_hardening_" + std::to_string(::getpid()) + "_" +
+                       (info ? std::string(info->test_suite_name()) + "_" + info->name() : "x");
+    for (auto& c : name)
+      if (c == '/') c = '_';
+    path_ = fs::temp_directory_path() / name;
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  const fs::path& path() const { return path_; }
+  fs::path operator/(const std::string& name) const { return path_ / name; }
+
+ private:
+  fs::path path_;
+};
+
+inline void WriteBytes(const fs::path& path, const std::string& bytes) {
+  fs::create_directories(path.parent_path());
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+}
+
+inline std::string ReadBytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// Every regular file under `dir`, relative to it.
+inline std::set<std::string> FilesUnder(const fs::path& dir) {
+  std::set<std::string> out;
+  std::error_code ec;
+  if (!fs::exists(dir, ec)) return out;
+  for (const auto& e : fs::recursive_directory_iterator(dir, ec))
+    if (e.is_regular_file(ec)) out.insert(fs::relative(e.path(), dir).string());
+  return out;
+}
+
+/// The CLI `name` in BT_BIN_DIR, or "" when it is not built (yet).
+inline fs::path CliPath(const std::string& name) {
+  const char* dir = std::getenv("BT_BIN_DIR");
+  const fs::path p = fs::path(dir ? dir : BT_BINARY_DIR "/bin") / name;
+  return ::access(p.c_str(), X_OK) == 0 ? p : fs::path();
+}
+
+struct CliResult {
+  int exit_code = -1;  ///< -1 if the process did not exit normally (signal).
+  int signal = 0;
+  std::string out, err;
+};
+
+/// Starts `argv` (argv[0] a path) with stdout and stderr sent to files beside `scratch`.
+/// Returns the pid; the caller waits or kills.
+inline pid_t SpawnCli(const std::vector<std::string>& argv, const fs::path& out_file,
+                      const fs::path& err_file) {
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, 2, err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, args[0], &actions, nullptr, args.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  return rc == 0 ? pid : -1;
+}
+
+inline CliResult WaitCli(pid_t pid, const fs::path& out_file, const fs::path& err_file) {
+  CliResult r;
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {}
+  if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) r.signal = WTERMSIG(status);
+  r.out = ReadBytes(out_file);
+  r.err = ReadBytes(err_file);
+  return r;
+}
+
+/// Runs a CLI to completion. Its stdout/stderr go through files in `log_dir` (not the folder
+/// whose contents a test checks).
+inline CliResult RunCli(const std::vector<std::string>& argv, const fs::path& log_dir) {
+  fs::create_directories(log_dir);
+  const fs::path out = log_dir / "stdout.txt", err = log_dir / "stderr.txt";
+  const pid_t pid = SpawnCli(argv, out, err);
+  if (pid < 0) return {};
+  return WaitCli(pid, out, err);
+}
+
+/// True if `help` (a CLI's --help text) lists `flag`.
+inline bool HelpHasFlag(const fs::path& cli, const std::string& flag, const fs::path& log_dir) {
+  const CliResult r = RunCli({cli.string(), "--help"}, log_dir);
+  return r.out.find(flag) != std::string::npos;
+}
+
+}  // namespace bt::hardening
