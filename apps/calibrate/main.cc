@@ -29,6 +29,10 @@ int main(int argc, char** argv) {
                "Fail when the data are absent instead of showing the job on twin-generated data");
   app.add_option("--synthetic-snapshot-length", job.synthetic_snapshot_length,
                  "Samples per synthetic snapshot (default: the dataset's)")->check(CLI::Range(256L, 1L << 22));
+  app.add_option("--max-rows", job.options.trend.max_rows, "Refuse snapshot files with more rows (docs/reliability.md)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--max-snapshots", job.options.trend.max_snapshots, "Refuse run folders with more snapshot files")
+      ->check(CLI::PositiveNumber);
   app.add_flag("--quiet", job.quiet, "No progress on stderr");
   BT_CLI_PARSE(app, argc, argv);
   bt::app::KeepLargeBuffersOutOfHeap();

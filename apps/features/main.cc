@@ -19,6 +19,9 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"xjtu", "femto", "cwru", "ims", "paderborn"}));
   app.add_option("--bearing", job.bearing, "Catalog bearing of --file, for the fault lines");
   app.add_option("--rpm", job.rpm, "Shaft speed of --file when the file has none [rpm]")->check(CLI::PositiveNumber);
+  app.add_option("--max-rows", job.max_rows, "Refuse files with more rows (docs/reliability.md)")->check(CLI::PositiveNumber);
+  app.add_option("--max-snapshots", job.max_snapshots, "Refuse run folders with more snapshot files")
+      ->check(CLI::PositiveNumber);
   app.add_flag("--json", job.json, "Print a JSON array of objects instead of a table");
   BT_CLI_PARSE(app, argc, argv);
   if (!dataset.empty()) {

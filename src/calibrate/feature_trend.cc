@@ -109,6 +109,8 @@ FeatureTrend ExtractFeatureTrend(const RunSource& run, const TrendOptions& optio
 
   ingest::ReadOptions ro;
   ro.sample_rate_hz = run.sample_rate_hz;
+  ro.max_rows = options.max_rows;
+  ro.max_snapshots = options.max_snapshots;
   const std::vector<ingest::SnapshotRef> refs = ingest::MakeReader(run.format)->ListRun(run.folder);
   const long total = static_cast<long>(refs.size());
   std::set<std::string> warnings;

@@ -69,6 +69,9 @@ std::string FaultFamilyFor(ingest::FaultType fault, std::string* note = nullptr)
 struct TrendOptions {
   double min_fault_periods = 4.0;  ///< Fewer fault periods in a snapshot → NaN line.
   bool checksum_inputs = true;     ///< SHA-256 of every snapshot file, for provenance.
+  /// Input limits (docs/reliability.md): rows per snapshot file and snapshot files per run.
+  std::size_t max_rows = ingest::ReadOptions{}.max_rows;
+  std::size_t max_snapshots = ingest::ReadOptions{}.max_snapshots;
   /// Demodulation band of the envelope line, as fractions of fs (the same for every snapshot).
   double band_low_fraction = 0.05;
   double band_high_fraction = 0.45;

@@ -34,6 +34,8 @@ void RunFeaturesJob(const FeaturesJob& job, std::ostream& out) {
       ingest::RequireRunData(run);
       ingest::ReadOptions ro;
       ro.sample_rate_hz = run.sample_rate_hz;
+      ro.max_rows = job.max_rows;
+      ro.max_snapshots = job.max_snapshots;
       ingest::ForEachSnapshot(run.folder, run.format, ro, [&](const ingest::SnapshotRef&, ingest::Recording&& rec) {
         add(rec, run.bearing, run.condition.shaft_speed_hz);
       });
@@ -42,6 +44,7 @@ void RunFeaturesJob(const FeaturesJob& job, std::ostream& out) {
       ingest::RequireRecordData(spec);
       ingest::ReadOptions ro;
       ro.sample_rate_hz = spec.sample_rate_hz;
+      ro.max_rows = job.max_rows;
       ingest::Recording rec = ingest::ReadRecording(spec.file, spec.format, ro);
       add(rec, spec.bearing, spec.condition.shaft_speed_hz);
     }
@@ -49,7 +52,9 @@ void RunFeaturesJob(const FeaturesJob& job, std::ostream& out) {
     if (job.file.empty()) throw ConfigError("give --dataset NAME ID or --file PATH");
     const ingest::Format format =
         job.format.empty() ? ingest::GuessFormat(job.file) : ingest::ParseFormat(job.format);
-    ingest::Recording rec = ingest::ReadRecording(job.file, format);
+    ingest::ReadOptions ro;
+    ro.max_rows = job.max_rows;
+    ingest::Recording rec = ingest::ReadRecording(job.file, format, ro);
     const ingest::BearingGeometry bearing =
         job.bearing.empty() ? ingest::BearingGeometry{} : ingest::CatalogBearing(job.bearing);
     add(rec, bearing, job.rpm / 60.0);

@@ -20,6 +20,8 @@ struct FeaturesJob {
   std::string bearing;               ///< Catalog bearing for --file (fault lines need it).
   double rpm = 0;                    ///< Shaft speed for --file when the file has none.
   bool json = false;
+  std::size_t max_rows = 50'000'000;       ///< Input limits (docs/reliability.md).
+  std::size_t max_snapshots = 100'000;
   FeatureOptions options;
 };
 

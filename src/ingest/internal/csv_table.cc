@@ -13,7 +13,9 @@ namespace {
 
 [[noreturn]] void Fail(const std::filesystem::path& file, std::size_t line, std::size_t field,
                        const std::string& what) {
-  std::string where = "'" + file.string() + "' line " + std::to_string(line);
+  // Line 0 means the whole file (a limit on its size), not a line of it.
+  std::string where = "'" + file.string() + "'";
+  if (line > 0) where += " line " + std::to_string(line);
   if (field > 0) where += ", column " + std::to_string(field);
   throw DataError(where + ": " + what);
 }
