@@ -60,13 +60,18 @@ inline std::string ReadBytes(const fs::path& path) {
   return s.str();
 }
 
-/// Every regular file under `dir`, relative to it.
+/// Every regular file under `dir`, relative to it. Files may vanish while it lists them (a
+/// writer renaming its temporary file), so nothing here touches a file after listing it:
+/// lexically_relative instead of fs::relative, which resolves the path and throws if it is gone.
 inline std::set<std::string> FilesUnder(const fs::path& dir) {
   std::set<std::string> out;
   std::error_code ec;
   if (!fs::exists(dir, ec)) return out;
-  for (const auto& e : fs::recursive_directory_iterator(dir, ec))
-    if (e.is_regular_file(ec)) out.insert(fs::relative(e.path(), dir).string());
+  for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator();
+       it.increment(ec)) {
+    std::error_code type_ec;
+    if (it->is_regular_file(type_ec)) out.insert(it->path().lexically_relative(dir).string());
+  }
   return out;
 }
 
