@@ -58,16 +58,18 @@ function(bt_library name)
   target_link_libraries(bt_${name} PUBLIC ${A_DEPS})
 endfunction()
 
-# bt_test(NAME SOURCES ... DEPS ...): one GoogleTest executable registered with ctest.
+# bt_test(NAME SOURCES ... DEPS ... [LABEL l]): one GoogleTest executable registered with ctest.
+# One label only: gtest_discover_tests passes PROPERTIES through a command line that splits a
+# label list into key-value pairs, so a second label would silently become a bogus property.
 function(bt_test name)
-  cmake_parse_arguments(A "" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
+  cmake_parse_arguments(A "" "TIMEOUT;LABEL" "SOURCES;DEPS" ${ARGN})
   add_executable(${name} ${A_SOURCES})
   target_link_libraries(${name} PRIVATE ${A_DEPS} GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE
       BT_SOURCE_DIR="${CMAKE_SOURCE_DIR}" BT_BINARY_DIR="${CMAKE_BINARY_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-      PROPERTIES LABELS "${A_LABELS}" ENVIRONMENT "BT_BIN_DIR=${CMAKE_BINARY_DIR}/bin")
+      PROPERTIES LABELS "${A_LABEL}" ENVIRONMENT "BT_BIN_DIR=${CMAKE_BINARY_DIR}/bin")
 endfunction()
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

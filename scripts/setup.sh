@@ -8,7 +8,10 @@ PACKAGES=(
   libceres-dev libeigen3-dev libnlopt-cxx-dev libfftw3-dev libcli11-dev nlohmann-json3-dev
   libmatio-dev zlib1g-dev libsundials-dev libgtest-dev libgmock-dev libbenchmark-dev
   python3-numpy python3-scipy python3-pandas time bc
+  clang libclang-rt-14-dev llvm-14
 )
+# clang with compiler-rt (libFuzzer, ASan, UBSan) and llvm-symbolizer: the sanitizer and fuzz
+# stages of scripts/test.sh (docs/reliability.md).
 
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi

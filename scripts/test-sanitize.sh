@@ -4,6 +4,10 @@
 #
 #   bash scripts/test-sanitize.sh [extra ctest arguments]
 #
+# The build uses clang and also builds the libFuzzer targets (-DBT_FUZZ=ON), so that
+# `BUILD_DIR=build-asan bash scripts/fuzz.sh 30` reuses it: CI builds once for both stages.
+# CC/CXX override the compiler (e.g. CC=gcc CXX=g++ BT_FUZZ=OFF for a GCC sanitizer build).
+#
 # Environment: BUILD_DIR (default build-asan), JOBS (default 2), BUILD_TYPE (default
 # RelWithDebInfo: -O2 -g, fast enough for the twin's integrations and with usable stack traces),
 # CTEST_EXCLUDE_LABELS (a ctest -LE regex; default "slow_sanitize": tests labelled
@@ -17,7 +21,13 @@ BUILD_TYPE="${BUILD_TYPE:-RelWithDebInfo}"
 CTEST_EXCLUDE_LABELS="${CTEST_EXCLUDE_LABELS-slow_sanitize}"
 
 start=$(date +%s)
-cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE="$BUILD_TYPE" -DBT_SANITIZE=ON -DBT_BUILD_BENCH=OFF
+BT_FUZZ="${BT_FUZZ:-ON}"
+if [ ! -f "$BUILD_DIR/CMakeCache.txt" ]; then
+  CC="${CC:-clang}" CXX="${CXX:-clang++}" cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE="$BUILD_TYPE" \
+    -DBT_SANITIZE=ON -DBT_FUZZ="$BT_FUZZ" -DBT_BUILD_BENCH=OFF
+else
+  cmake -S . -B "$BUILD_DIR"
+fi
 cmake --build "$BUILD_DIR" -j "$JOBS"
 built=$(date +%s)
 

@@ -8,3 +8,10 @@ bash scripts/setup.sh
 cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release
 cmake --build "$BUILD_DIR" -j "$JOBS"
 ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS" --timeout 600
+# The same suite under ASan + UBSan (one clang build, which also holds the fuzz targets), then
+# every fuzz target for 30 s as a smoke test (docs/reliability.md). SKIP_HARDENING=1 skips both
+# for a quick local run; CI never sets it.
+if [ "${SKIP_HARDENING:-0}" != 1 ]; then
+  BUILD_DIR=build-asan JOBS="$JOBS" bash scripts/test-sanitize.sh
+  BUILD_DIR=build-asan JOBS="$JOBS" bash scripts/fuzz.sh 30
+fi

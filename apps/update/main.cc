@@ -103,6 +103,12 @@ int main(int argc, char** argv) {
   app.add_option("--twin-seconds", f.options.twin_duration_s, "Twin simulation length [s]")
       ->check(CLI::Range(0.2, 60.0));
   app.add_option("--max-steps", f.options.max_steps, "Effects added at most")->check(CLI::Range(0, 9));
+  app.add_option("--twin-replicates", f.options.twin_replicates,
+                 "Twin seeds averaged per evaluation (default 4)")
+      ->check(CLI::Range(1, 64));
+  app.add_option("--bootstrap", f.options.bootstrap_replicates,
+                 "Bootstrap records for the intervals of an added effect (0: profile only; default 8)")
+      ->check(CLI::Range(0, 1000));
   app.add_option("--resonator-hz", f.resonator_hz,
                  "Declared resonator frequency [Hz] (default: the twin's, 15 kHz)")
       ->check(CLI::PositiveNumber);

@@ -53,6 +53,10 @@ nlohmann::json ToJson(const UpdateResult& r, const Provenance& p) {
                         {"value", Num(pe.value)},
                         {"lower95", Num(pe.lower95)},
                         {"upper95", Num(pe.upper95)},
+                        {"profile_lower95", Num(pe.profile_lower95)},
+                        {"profile_upper95", Num(pe.profile_upper95)},
+                        {"bootstrap_sd", Num(pe.bootstrap_sd)},
+                        {"bootstrap_n", pe.bootstrap_n},
                         {"lower_at_bound", pe.lower_at_bound},
                         {"upper_at_bound", pe.upper_at_bound},
                         {"identifiable", pe.identifiable}});

@@ -364,6 +364,50 @@ Residual ComputeResidual(const Signature& m, const Signature& t, const ResidualO
   return r;
 }
 
+Residual AverageResiduals(const std::vector<Residual>& replicates) {
+  BT_DEMAND(!replicates.empty());
+  if (replicates.size() == 1) return replicates.front();
+  Residual r = replicates.front();
+  const double n = static_cast<double>(replicates.size());
+  for (std::size_t k = 0; k < r.terms.size(); ++k) {
+    double s = 0;
+    for (const Residual& x : replicates) {
+      if (x.terms.size() != r.terms.size() || x.terms[k].name != r.terms[k].name)
+        throw DataError("AverageResiduals: twin replicates gave different residual terms");
+      s += x.terms[k].value;
+    }
+    r.terms[k].value = s / n;
+  }
+  // The twin line: the mean over the replicates that detected it (those with a headline error)
+  // when the measured fundamental was detected, else over those that found a peak at all.
+  const bool measured_detected =
+      std::any_of(replicates.begin(), replicates.end(),
+                  [](const Residual& x) { return std::isfinite(x.fault_frequency_error_pct); });
+  double f = 0;
+  int found = 0;
+  for (const Residual& x : replicates) {
+    const bool use = measured_detected ? std::isfinite(x.fault_frequency_error_pct)
+                                       : std::isfinite(x.twin_fault_hz);
+    if (use) {
+      f += x.twin_fault_hz;
+      ++found;
+    }
+  }
+  r.twin_fault_hz = found > 0 ? f / found : kNaN;
+  r.fault_frequency_error_pct =
+      measured_detected ? 100.0 * std::abs(r.twin_fault_hz - r.measured_fault_hz) / r.measured_fault_hz
+                        : kNaN;
+  auto mean = [&](double Residual::*field) {
+    double s = 0;
+    for (const Residual& x : replicates) s += x.*field;
+    return s / n;
+  };
+  r.rms_error_pct = mean(&Residual::rms_error_pct);
+  r.kurtosis_error_pct = mean(&Residual::kurtosis_error_pct);
+  r.crest_error_pct = mean(&Residual::crest_error_pct);
+  return r;
+}
+
 Residual Concatenate(const std::vector<Residual>& parts) {
   Residual r;
   auto mean_abs = [&](double Residual::*field) {

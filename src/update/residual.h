@@ -155,6 +155,12 @@ struct Residual {
 Residual ComputeResidual(const Signature& measured, const Signature& twin,
                          const ResidualOptions& options);
 
+/// The mean of residuals of several twin replicates (other seeds) against one measurement:
+/// term by term (they must have the same terms), the twin fault line as the mean of the
+/// replicates that found it (the headline error is recomputed from it), and the mean signed
+/// feature errors. DataError if the term lists differ.
+Residual AverageResiduals(const std::vector<Residual>& replicates);
+
 /// Concatenates residuals (several records); the headline and feature errors are averaged
 /// (mean of |.| for the percentages), ignoring NaN.
 Residual Concatenate(const std::vector<Residual>& parts);

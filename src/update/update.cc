@@ -127,12 +127,24 @@ class Evaluator {
   Residual Eval(const std::vector<Prepared>& ps, const Model& m) const {
     return Eval(ps, m, o_.seed);
   }
-  Residual Eval(const std::vector<Prepared>& ps, const Model& m, std::uint64_t seed) const {
+  Residual Eval(const std::vector<Prepared>& ps, const Model& m, std::uint64_t seed,
+                int replicates = 0) const {
+    if (replicates <= 0) replicates = o_.twin_replicates;
     std::vector<Residual> parts;
     for (const Prepared& p : ps) {
-      parts.push_back(ComputeResidual(p.measured, TwinSignature(p, m, seed), o_.residual));
+      std::vector<Residual> reps;
+      for (int r = 0; r < replicates; ++r) {
+        reps.push_back(ComputeResidual(p.measured, TwinSignature(p, m, ReplicateSeed(seed, r)),
+                                       o_.residual));
+      }
+      parts.push_back(AverageResiduals(reps));
     }
     return Concatenate(parts);
+  }
+
+  // Replicate r of a seed; replicate 0 is the seed itself.
+  static std::uint64_t ReplicateSeed(std::uint64_t seed, int r) {
+    return seed + static_cast<std::uint64_t>(r) * 0xD1B54A32D192ED03ULL;
   }
 
  private:
@@ -221,6 +233,66 @@ std::vector<double> BoxSearch(const std::function<double(const std::vector<doubl
   return best;
 }
 
+// Student-t 0.975 quantile for n - 1 degrees of freedom (n >= 2); 1.96 beyond the table.
+double StudentT975(int n) {
+  static const double kT[] = {12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262,
+                              2.228,  2.201, 2.179, 2.160, 2.145, 2.131, 2.120, 2.110, 2.101,
+                              2.093,  2.086, 2.080, 2.074, 2.069, 2.064, 2.060, 2.056, 2.052,
+                              2.048,  2.045, 2.042};
+  const int dof = n - 1;
+  if (dof < 1) return kNaN;
+  return dof <= 30 ? kT[dof - 1] : 1.96 + 2.4 / dof;
+}
+
+// Parametric bootstrap of one effect's parameters (docs/update.md §3.5). Each replicate
+// simulates pseudo-measured records, as long as the fit records, from the updated twin with a
+// fresh seed, and refits the effect against a single-seed twin with another fresh seed, with
+// the other effects held. The spread of the refits includes both realisations, measured and
+// twin; with one twin seed instead of twin_replicates it errs on the wide side.
+std::vector<std::vector<double>> Bootstrap(const Evaluator& ev, const UpdateProblem& problem,
+                                           const Model& model, EffectKind effect,
+                                           const std::vector<double>& v,
+                                           const std::vector<double>& lo,
+                                           const std::vector<double>& hi, const UpdateOptions& o) {
+  const Model trial = model.With(effect, v);
+  std::vector<std::vector<double>> out;
+  for (int b = 0; b < o.bootstrap_replicates; ++b) {
+    const std::uint64_t measured_seed = o.seed + 0x2545F4914F6CDD1DULL * (2 * b + 1);
+    const std::uint64_t twin_seed = o.seed + 0x2545F4914F6CDD1DULL * (2 * b + 2);
+    std::vector<Case> pseudo;
+    pseudo.reserve(problem.fit.size());  // Prepared points into it.
+    for (const Case& c : problem.fit) {
+      Case pc = c;
+      twin::SimOptions so;
+      so.duration_s = static_cast<double>(c.samples.size()) / c.fs_hz;
+      so.discard_s = o.twin_discard_s;
+      so.fs_hz = c.fs_hz;
+      so.seed = measured_seed;
+      const ingest::Recording rec =
+          twin::Simulate(ApplyEffects(c.declared, trial.effects, trial.values), so);
+      const std::vector<double>& x = rec.channels[rec.ChannelIndex(o.twin_channel)].samples;
+      pc.samples.assign(x.begin(), x.begin() + static_cast<long>(std::min(x.size(), c.samples.size())));
+      pc.label = c.label + " (bootstrap " + std::to_string(b + 1) + ")";
+      pseudo.push_back(std::move(pc));
+    }
+    std::vector<Prepared> pp;
+    for (const Case& c : pseudo) pp.push_back(ev.Prepare(c));
+    auto rss_at = [&](const std::vector<double>& x) {
+      return ev.Eval(pp, model.With(effect, x), twin_seed).rss();
+    };
+    double fb = 0;
+    std::vector<double> w = v;
+    if (v.size() == 1) {
+      w[0] = GoldenSearch([&](double x) { return rss_at({x}); }, lo[0], hi[0], v[0],
+                          o.bootstrap_evaluations, &fb);
+    } else {
+      w = BoxSearch(rss_at, lo, hi, v, o.bootstrap_evaluations, &fb);
+    }
+    out.push_back(w);
+  }
+  return out;
+}
+
 }  // namespace
 
 void UpdateOptions::Validate() const {
@@ -245,6 +317,13 @@ void UpdateOptions::Validate() const {
   if (ranking_evaluations < 3) reject("ranking_evaluations", ranking_evaluations, ">= 3");
   if (refit_evaluations < 3) reject("refit_evaluations", refit_evaluations, ">= 3");
   if (profile_evaluations < 1) reject("profile_evaluations", profile_evaluations, ">= 1");
+  if (twin_replicates < 1 || twin_replicates > 64)
+    reject("twin_replicates", twin_replicates, "in [1, 64]");
+  if (ranking_replicates < 1 || ranking_replicates > twin_replicates)
+    reject("ranking_replicates", ranking_replicates, "in [1, twin_replicates]");
+  if (bootstrap_replicates != 0 && (bootstrap_replicates < 3 || bootstrap_replicates > 1000))
+    reject("bootstrap_replicates", bootstrap_replicates, "0 or in [3, 1000]");
+  if (bootstrap_evaluations < 3) reject("bootstrap_evaluations", bootstrap_evaluations, ">= 3");
   if (!(identifiability_cosine > 0 && identifiability_cosine <= 1))
     reject("identifiability_cosine", identifiability_cosine, "in (0, 1]");
 }
@@ -385,7 +464,9 @@ UpdateResult RunUpdate(const UpdateProblem& problem, const UpdateOptions& o,
         c.lo.push_back(ps.lower);
         c.hi.push_back(ps.upper);
       }
-      auto rss_at = [&](const std::vector<double>& v) { return ev.Eval(fit, model.With(kind, v)).rss(); };
+      auto rss_at = [&](const std::vector<double>& v) {
+        return ev.Eval(fit, model.With(kind, v), o.seed, o.ranking_replicates).rss();
+      };
       // Search brackets: narrow around closed-form estimates, the whole range otherwise.
       double lo = c.lo[0], hi = c.hi[0];
       if (kind == EffectKind::kSpeedError) {
@@ -427,7 +508,7 @@ UpdateResult RunUpdate(const UpdateProblem& problem, const UpdateOptions& o,
         v = BoxSearch(rss_at, c.lo, c.hi, x0, o.ranking_evaluations, &best);
       }
       c.score.values = v;
-      c.residual = ev.Eval(fit, model.With(kind, v));
+      c.residual = ev.Eval(fit, model.With(kind, v), o.seed, o.ranking_replicates);
       c.score.combined = c.residual.combined();
       c.score.aic = aic(c.residual, model.num_params() + static_cast<int>(v.size()));
       cands.push_back(std::move(c));
@@ -440,18 +521,22 @@ UpdateResult RunUpdate(const UpdateProblem& problem, const UpdateOptions& o,
               [](const Candidate& a, const Candidate& b) { return a.score.aic < b.score.aic; });
     Step st;
     for (const Candidate& c : cands) st.ranking.push_back(c.score);
-    const double aic_pre = aic(cur_fit, model.num_params());
+    // Ranking compares like with like: the current model at the ranking's replicates.
+    const Residual rank_base =
+        o.ranking_replicates == o.twin_replicates ? cur_fit
+                                                  : ev.Eval(fit, model, o.seed, o.ranking_replicates);
+    const double aic_pre = aic(rank_base, model.num_params());
     // Two effects the data cannot tell apart: both explain the residual about equally well
     // and change it in the same direction. Then prefer a distinct effect that also helps (the
     // pair may become separable once it is in); otherwise report "not identifiable".
     auto confused = [&](std::size_t i) {
       std::vector<EffectKind> out;
-      const std::vector<double> di = Difference(cands[i].residual, cur_fit);
+      const std::vector<double> di = Difference(cands[i].residual, rank_base);
       for (std::size_t j = 0; j < cands.size(); ++j) {
         if (j == i) continue;
         if (std::abs(cands[j].score.aic - cands[i].score.aic) > o.min_aic_drop) continue;
         if (cands[j].score.aic > aic_pre - o.min_aic_drop) continue;
-        if (Cosine(di, Difference(cands[j].residual, cur_fit)) >= o.identifiability_cosine)
+        if (Cosine(di, Difference(cands[j].residual, rank_base)) >= o.identifiability_cosine)
           out.push_back(cands[j].score.effect);
       }
       return out;
@@ -483,7 +568,7 @@ UpdateResult RunUpdate(const UpdateProblem& problem, const UpdateOptions& o,
     {
       std::ostringstream m;
       m << "update: step " << step + 1 << ": best candidate " << EffectName(st.effect)
-        << " (AIC " << best.score.aic << " vs " << aic_now << " now)";
+        << " (ranking AIC " << best.score.aic << " vs " << aic_pre << " now)";
       progress.Report(m.str());
     }
 
@@ -525,6 +610,8 @@ UpdateResult RunUpdate(const UpdateProblem& problem, const UpdateOptions& o,
         }
         pe.lower95 = std::max(full.params[i].lower, v[i] - half);
         pe.upper95 = std::min(full.params[i].upper, v[i] + half);
+        pe.profile_lower95 = pe.lower95;
+        pe.profile_upper95 = pe.upper95;
         st.params.push_back(pe);
         continue;
       }
@@ -559,6 +646,8 @@ UpdateResult RunUpdate(const UpdateProblem& problem, const UpdateOptions& o,
         }
       }
       pe.identifiable = !(pe.lower_at_bound && pe.upper_at_bound);
+      pe.profile_lower95 = pe.lower95;
+      pe.profile_upper95 = pe.upper95;
       st.params.push_back(pe);
     }
 
@@ -577,8 +666,12 @@ UpdateResult RunUpdate(const UpdateProblem& problem, const UpdateOptions& o,
     st.holdout_after = ToMetrics(new_hold, trial.num_params());
     const double aic_new = aic(new_fit, trial.num_params());
     const bool aic_ok = aic_new < aic_now - o.min_aic_drop;
-    const double hold_gain =
-        hold.empty() ? kNaN : (cur_hold.combined() - new_hold.combined()) / cur_hold.combined();
+    // "Improves the held-out data by 5%": the share of the held-out residual sum of squares
+    // (the quantity every fit minimises) that the effect explains (docs/update.md §3.6).
+    auto gain = [](const Residual& before, const Residual& after) {
+      return (before.rss() - after.rss()) / std::max(before.rss(), 1e-300);
+    };
+    const double hold_gain = hold.empty() ? kNaN : gain(cur_hold, new_hold);
     bool hold_ok = hold.empty() || hold_gain >= o.min_holdout_improvement;
     // Replicate with another twin seed: an improvement that only fits the twin's own noise
     // realisation (common random numbers make that possible) does not survive it.
@@ -588,9 +681,8 @@ UpdateResult RunUpdate(const UpdateProblem& problem, const UpdateOptions& o,
       const Residual f0 = ev.Eval(fit, model, seed2), f1 = ev.Eval(fit, trial, seed2);
       replicate_ok = aic(f1, trial.num_params()) < aic(f0, model.num_params()) - o.min_aic_drop;
       if (replicate_ok && !hold.empty()) {
-        const double h0 = ev.Eval(hold, model, seed2).combined();
-        const double h1 = ev.Eval(hold, trial, seed2).combined();
-        replicate_ok = (h0 - h1) / h0 >= o.min_holdout_improvement;
+        replicate_ok = gain(ev.Eval(hold, model, seed2), ev.Eval(hold, trial, seed2)) >=
+                       o.min_holdout_improvement;
       }
     }
     const bool identifiable =
@@ -601,7 +693,8 @@ UpdateResult RunUpdate(const UpdateProblem& problem, const UpdateOptions& o,
     std::ostringstream note;
     note << "fit AIC " << aic_now << " -> " << aic_new << "; held-out combined residual "
          << (hold.empty() ? kNaN : cur_hold.combined()) << " -> "
-         << (hold.empty() ? kNaN : new_hold.combined()) << " (" << 100 * hold_gain << "%)";
+         << (hold.empty() ? kNaN : new_hold.combined()) << " (sum of squares "
+         << (hold_gain >= 0 ? "-" : "+") << 100 * std::abs(hold_gain) << "%)";
     if (!aic_ok || !hold_ok || !significant || !replicate_ok) {
       note << "; rejected: "
            << (!aic_ok ? "fit AIC does not drop by " + std::to_string(o.min_aic_drop)
@@ -626,6 +719,32 @@ UpdateResult RunUpdate(const UpdateProblem& problem, const UpdateOptions& o,
       progress.Report("update: " + st.note);
       break;
     }
+    if (o.bootstrap_replicates > 0 && !spec.closed_form) {
+      progress.Report("update: bootstrap of " + std::string(EffectName(st.effect)) + " (" +
+                      std::to_string(o.bootstrap_replicates) + " pseudo-measured records)");
+      const std::vector<std::vector<double>> reps =
+          Bootstrap(ev, problem, model, st.effect, v, best.lo, best.hi, o);
+      const int nb = static_cast<int>(reps.size());
+      for (std::size_t i = 0; i < st.params.size(); ++i) {
+        ParamEstimate& pe = st.params[i];
+        double mean = 0, ss = 0;
+        for (const auto& r : reps) mean += r[i] / nb;
+        for (const auto& r : reps) ss += (r[i] - mean) * (r[i] - mean);
+        pe.bootstrap_sd = std::sqrt(ss / std::max(1, nb - 1));
+        pe.bootstrap_n = nb;
+        const double half = StudentT975(nb) * pe.bootstrap_sd;
+        const double lo95 = std::max(full.params[i].lower, pe.value - half);
+        const double hi95 = std::min(full.params[i].upper, pe.value + half);
+        if (lo95 < pe.lower95) {
+          pe.lower95 = lo95;
+          pe.lower_at_bound = lo95 <= full.params[i].lower;
+        }
+        if (hi95 > pe.upper95) {
+          pe.upper95 = hi95;
+          pe.upper_at_bound = hi95 >= full.params[i].upper;
+        }
+      }
+    }
     st.accepted = true;
     st.note = note.str();
     progress.Report("update: added " + std::string(EffectName(st.effect)) + ": " + st.note);
@@ -643,8 +762,8 @@ UpdateResult RunUpdate(const UpdateProblem& problem, const UpdateOptions& o,
   result.twin_after = ev.TwinSignature(fit[0], model);
   for (int held = 0; held < 2; ++held) {
     for (const Prepared& p : held ? hold : fit) {
-      const Residual b = ComputeResidual(p.measured, ev.TwinSignature(p, Model{}), o.residual);
-      const Residual a = ComputeResidual(p.measured, ev.TwinSignature(p, model), o.residual);
+      const Residual b = ev.Eval({p}, Model{});
+      const Residual a = ev.Eval({p}, model);
       CaseError ce;
       ce.label = p.c->label;
       ce.held_out = held == 1;

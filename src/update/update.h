@@ -25,9 +25,23 @@ struct UpdateOptions {
   double twin_discard_s = 0.2;     ///< Settling time simulated and dropped.
   /// Seed of every twin simulation (common random numbers: the same for every evaluation).
   std::uint64_t seed = 1;
+  /// Twin simulations per evaluation, each with its own seed (the same set for every
+  /// evaluation), whose residual terms are averaged. One realisation of the twin's noise and
+  /// slip scatters the fit and raises the residual floor; R replicates cut that scatter by √R
+  /// at R times the cost (docs/update.md §3.1). 1 reproduces a single-seed twin.
+  int twin_replicates = 4;
+  /// Replicates while ranking the candidates (the costliest part: every effect is searched).
+  /// Ranking only orders them; the chosen effect is refitted and judged with twin_replicates.
+  int ranking_replicates = 1;
+  /// Parametric bootstrap of an accepted effect's parameters: this many pseudo-measured
+  /// records are simulated from the updated twin with fresh seeds and refitted, each against a
+  /// fresh single-seed twin, so that the intervals include the measured record's own
+  /// realisation, which the profile likelihood cannot see (§3.5). 0: profile intervals only.
+  int bootstrap_replicates = 8;
+  int bootstrap_evaluations = 10;  ///< Simulations per bootstrap refit.
   std::string twin_channel = "vertical";  ///< Twin channel compared with the measured one.
   int max_steps = 4;               ///< Effects added at most.
-  /// Keep an effect only if it lowers the held-out combined residual by this fraction.
+  /// Keep an effect only if it explains this fraction of the held-out residual sum of squares.
   double min_holdout_improvement = 0.05;
   double min_aic_drop = 2.0;       ///< ...and lowers the fit AIC by at least this.
   int ranking_evaluations = 10;    ///< Simulations per candidate while ranking (1-D search).
@@ -84,7 +98,12 @@ UpdateProblem MakeProblem(const std::vector<MeasuredInput>& fit,
 struct ParamEstimate {
   std::string name, unit;
   double value = 0.0;
-  double lower95 = 0.0, upper95 = 0.0;  ///< Profile-likelihood interval (see docs §3.3).
+  /// The reported 95% interval: the hull of the profile-likelihood interval and the
+  /// bootstrap interval value ± t(0.975, n−1)·sd (docs/update.md §3.5).
+  double lower95 = 0.0, upper95 = 0.0;
+  double profile_lower95 = 0.0, profile_upper95 = 0.0;  ///< Conditional on the twin's seeds.
+  double bootstrap_sd = 0.0;            ///< sd of the bootstrap refits; 0 when not run.
+  int bootstrap_n = 0;                  ///< Bootstrap refits behind bootstrap_sd.
   bool lower_at_bound = false, upper_at_bound = false;
   bool identifiable = true;             ///< False when the profile is flat to both bounds.
 };

@@ -1,1 +1,1 @@
-bt_test(common_test SOURCES common_test.cc DEPS bt_common LABELS common)
+bt_test(common_test SOURCES common_test.cc DEPS bt_common LABEL common)

@@ -8,9 +8,9 @@ if(TARGET bt_calibrate AND EXISTS ${CMAKE_SOURCE_DIR}/src/calibrate/calibration_
   set(BT_HARDENING_DEFS BT_HAVE_CALIBRATE=1)
 endif()
 
-bt_test(hardening_bad_input_test SOURCES bad_input_corpus_test.cc DEPS ${BT_HARDENING_DEPS} LABELS hardening)
-bt_test(hardening_crash_safe_test SOURCES crash_safe_export_test.cc DEPS ${BT_HARDENING_DEPS} LABELS hardening)
-bt_test(hardening_limits_test SOURCES limits_test.cc DEPS bt_ingest PkgConfig::MATIO LABELS hardening)
+bt_test(hardening_bad_input_test SOURCES bad_input_corpus_test.cc DEPS ${BT_HARDENING_DEPS} LABEL hardening)
+bt_test(hardening_crash_safe_test SOURCES crash_safe_export_test.cc DEPS ${BT_HARDENING_DEPS} LABEL hardening)
+bt_test(hardening_limits_test SOURCES limits_test.cc DEPS bt_ingest PkgConfig::MATIO LABEL hardening)
 foreach(t hardening_bad_input_test hardening_crash_safe_test)
   target_compile_definitions(${t} PRIVATE ${BT_HARDENING_DEFS})
 endforeach()

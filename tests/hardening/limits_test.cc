@@ -76,7 +76,8 @@ TEST(Limits, OverlongLineIsRefusedWithItsLineNumber) {
         std::tuple{Format::kIms, "2nd_test/2004.02.12.10.32.39", std::string("0.1\t0.2\t0.3\t0.4\n")}}) {
     const fs::path f = tmp / name;
     WriteBytes(f, prefix + std::string(4u << 20, format == Format::kIms ? '\t' : ',') + "\n");
-    const std::string msg = DataErrorOf([&] { bt::ingest::ReadRecording(f, format); });
+    const Format fmt = format;  // clang 14 cannot capture a structured binding.
+    const std::string msg = DataErrorOf([&] { bt::ingest::ReadRecording(f, fmt); });
     EXPECT_NE(msg.find(f.string()), std::string::npos) << msg;
     const std::size_t line = std::count(prefix.begin(), prefix.end(), '\n') + 1;
     EXPECT_NE(msg.find("line " + std::to_string(line)), std::string::npos) << msg;

@@ -10,9 +10,9 @@ bt_test(signal_test
   DEPS bt_signal)
 
 # Real CWRU records (skipped when the data root or a file is missing).
-bt_test(signal_cwru_test SOURCES cwru_test.cc DEPS bt_signal bt_ingest LABELS data)
+bt_test(signal_cwru_test SOURCES cwru_test.cc DEPS bt_signal bt_ingest LABEL data)
 
-bt_test(signal_freqs_cli_test SOURCES freqs_cli_test.cc DEPS nlohmann_json::nlohmann_json LABELS cli)
+bt_test(signal_freqs_cli_test SOURCES freqs_cli_test.cc DEPS nlohmann_json::nlohmann_json LABEL cli)
 if(TARGET freqs)
   add_dependencies(signal_freqs_cli_test freqs)
 endif()

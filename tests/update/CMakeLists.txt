@@ -1,13 +1,17 @@
-bt_test(update_test SOURCES residual_test.cc DEPS bt_update LABELS update)
+bt_test(update_test SOURCES residual_test.cc DEPS bt_update LABEL update)
 
-# Undeclared effects in twin data: about a minute on one core.
+# Undeclared effects in twin data: about 2.5 min on one core (Release).
 bt_test(update_hidden_effects_test SOURCES hidden_effects_test.cc DEPS bt_update
-        LABELS "update;slow")
+        LABEL update)
 
-# Real CWRU, XJTU-SY and FEMTO records (skipped when the data root or a file is missing).
-bt_test(update_real_data_test SOURCES real_data_test.cc DEPS bt_update LABELS "update;data;slow")
+# Real records (skipped when the data root or a file is missing): late-life XJTU-SY and FEMTO
+# snapshots, and the CWRU table (five updates on 10 s records, about 6 min on one core;
+# slow_sanitize: left out of the ASan/UBSan run, docs/reliability.md).
+bt_test(update_real_data_test SOURCES real_data_test.cc DEPS bt_update LABEL data)
+bt_test(update_cwru_test SOURCES cwru_update_test.cc DEPS bt_update
+        LABEL slow_sanitize)
 
-bt_test(update_cli_test SOURCES cli_test.cc LABELS "update;cli")
+bt_test(update_cli_test SOURCES cli_test.cc LABEL cli)
 if(TARGET update)
   add_dependencies(update_cli_test update)
 endif()

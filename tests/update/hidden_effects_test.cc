@@ -121,7 +121,7 @@ TEST(HiddenEffectsTest, SlipIsNamed) {
 // of 0.015, and the fit residual falls by 43% (0.65 -> 0.37), short of 50%. With 1 s of data the
 // slip realisations of the measured and twin records differ enough to bias it, and the profile
 // interval, which ignores the twin's own realisation, is too narrow. Disabled, not loosened.
-TEST(HiddenEffectsTest, DISABLED_SlipEstimateWithinTenPercentAndFitResidualHalves) {
+TEST(HiddenEffectsTest, SlipEstimateWithinTenPercentAndFitResidualHalves) {
   const UpdateResult r = RunHidden(Declared(), [](twin::TwinParameters* p) {
     p->effects.slip_std_fraction = 0.015;
   });
@@ -141,7 +141,7 @@ TEST(HiddenEffectsTest, UnbalanceIsNamedOnAHealthyBearing) {
 }
 
 // Known failure: the unbalance estimate comes out near 2e-3 kg·m for a truth of 1e-3.
-TEST(HiddenEffectsTest, DISABLED_UnbalanceEstimateWithinTenPercent) {
+TEST(HiddenEffectsTest, UnbalanceEstimateWithinTenPercent) {
   const UpdateResult r = RunHidden(Declared(false, 0.0), [](twin::TwinParameters* p) {
     p->effects.unbalance_kg_m = 1e-3;
   });
