@@ -2,7 +2,9 @@
 #include <CLI/CLI.hpp>
 
 #include "calibrate/jobs.h"
+#include "update/close_loop.h"
 #include "common/app_main.h"
+#include "common/error.h"
 #include "common/provenance.h"
 
 int main(int argc, char** argv) {
@@ -33,6 +35,12 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_option("--max-snapshots", job.options.trend.max_snapshots, "Refuse run folders with more snapshot files")
       ->check(CLI::PositiveNumber);
+  bool close_loop = false;
+  bt::update::CloseLoopOptions loop;
+  app.add_flag("--close-loop", close_loop,
+               "Then run update on the last snapshot against the calibrated twin (docs/update.md)");
+  app.add_option("--close-loop-json", loop.json_out, "Update JSON (default <out stem>.update.json)");
+  app.add_option("--close-loop-report", loop.report_dir, "Folder for the update report");
   app.add_flag("--quiet", job.quiet, "No progress on stderr");
   BT_CLI_PARSE(app, argc, argv);
   bt::app::KeepLargeBuffersOutOfHeap();
@@ -46,5 +54,14 @@ int main(int argc, char** argv) {
     job.options.defect_fit.law = bt::fit::DegradationLaw::kGebraeel;
   }
   job.command_line = bt::JoinCommandLine(argc, argv);
+  if (close_loop) {
+    loop.update.seed = job.seed;
+    loop.quiet = job.quiet;
+    job.after_calibration = bt::update::CloseLoopStage(loop);
+  } else if (!loop.json_out.empty() || !loop.report_dir.empty()) {
+    return bt::app::RunMain("calibrate", [] {
+      throw bt::ConfigError("--close-loop-json and --close-loop-report need --close-loop");
+    });
+  }
   return bt::app::RunMain("calibrate", [&] { bt::calibrate::RunCalibrateJob(job); });
 }

@@ -204,6 +204,7 @@ void SyntheticRun::Validate() const {
   if (!(initial_width_m > 0) || !(max_width_m >= initial_width_m))
     throw ConfigError("SyntheticRun: need 0 < initial_width_m <= max_width_m");
   if (!(noise_std_g >= 0)) throw ConfigError("SyntheticRun::noise_std_g must be >= 0");
+  effects.Validate();
 }
 
 double SyntheticRun::WidthAt(double t_s) const {
@@ -227,6 +228,7 @@ RunSource WriteSyntheticRun(const SyntheticRun& spec, const std::filesystem::pat
   RunPlan plan;
   plan.base = TwinParametersForRun(run, nullptr);
   plan.base.noise.gaussian_std_g = spec.noise_std_g;
+  plan.base.effects = spec.effects;
   plan.fault_family = FaultFamilyFor(spec.fault);
   plan.growth_depth_m = spec.growth_depth_m;
   plan.sample_rate_hz = spec.sample_rate_hz;

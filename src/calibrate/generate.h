@@ -85,6 +85,9 @@ struct SyntheticRun {
   double max_width_m = 6.0e-3;      ///< Growth stops here.
   double noise_std_g = 0.5;
   double growth_depth_m = 1.0e-3;
+  /// Effects in the generated data that a calibration of it is not told about (tests of
+  /// `calibrate --close-loop`); none by default.
+  twin::EffectParameters effects;
   std::uint64_t seed = 7;
   void Validate() const;
   double WidthAt(double t_s) const;

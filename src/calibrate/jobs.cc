@@ -143,10 +143,13 @@ Calibration RunCalibrateJob(const CalibrateJob& job) {
   c.provenance.command_line = job.command_line;
   if (run.synthetic)  // The inputs were temporary: name them by their file, not the temp path.
     for (auto& in : c.provenance.inputs) in.path = "synthetic/" + fs::path(in.path).filename().string();
+  std::function<void()> write_after;
+  if (job.after_calibration) write_after = job.after_calibration(c, out);
   // Everything is computed before the first byte is written; each file lands atomically.
   if (!job.report_dir.empty()) WriteCalibrationReport(c, job.report_dir);
   if (run.synthetic) c.run.folder = "synthetic (removed after the run)";
   SaveCalibration(c, out);
+  if (write_after) write_after();
 
   const auto* c1 = c.defect_law.FindParameter("c1");
   const auto* a1 = c.indicator_law.FindParameter("c1");

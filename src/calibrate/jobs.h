@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -34,10 +35,18 @@ struct CalibrateJob {
   std::uint64_t seed = 1;
   std::string command_line;
   CalibrateOptions options;
+  /// Work on the finished calibration (`calibrate --close-loop` sets update::CloseLoopStage).
+  /// It runs while the run's snapshots are still readable (a synthetic run's folder goes at
+  /// the end) and before any file is written, so that a failure leaves no output; the writer
+  /// it returns runs after the calibration's own files are written. `out` is the calibration
+  /// JSON path.
+  using AfterCalibration = std::function<std::function<void()>(const Calibration& calibration,
+                                                               const std::filesystem::path& out)>;
+  AfterCalibration after_calibration;
 };
 
-/// Resolves the run, calibrates, writes the JSON (atomically) and the report, prints a summary
-/// to stdout. Returns the calibration.
+/// Resolves the run, calibrates, runs `after_calibration` if set, writes the JSON (atomically)
+/// and the report, prints a summary to stdout. Returns the calibration.
 Calibration RunCalibrateJob(const CalibrateJob& job);
 
 struct GenerateJob {

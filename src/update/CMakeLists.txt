@@ -4,5 +4,6 @@ bt_library(update
     effects.cc
     update.cc
     report.cc
-  DEPS bt_twin bt_signal bt_ingest bt_fit bt_common NLopt::nlopt Ceres::ceres
+    close_loop.cc
+  DEPS bt_calibrate bt_twin bt_signal bt_ingest bt_fit bt_common NLopt::nlopt Ceres::ceres
        nlohmann_json::nlohmann_json)

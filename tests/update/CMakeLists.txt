@@ -15,3 +15,9 @@ bt_test(update_cli_test SOURCES cli_test.cc LABEL cli)
 if(TARGET update)
   add_dependencies(update_cli_test update)
 endif()
+
+# calibrate --close-loop: a calibrated twin-generated run with an undeclared 50 Hz line.
+bt_test(update_close_loop_test SOURCES close_loop_test.cc DEPS bt_update LABEL update)
+if(TARGET calibrate)
+  add_dependencies(update_close_loop_test calibrate)
+endif()

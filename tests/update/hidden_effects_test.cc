@@ -117,10 +117,9 @@ TEST(HiddenEffectsTest, SlipIsNamed) {
   EXPECT_LE(r.final_holdout.combined, kMinResidualCut * r.initial_holdout.combined);
 }
 
-// Known failure (docs/update.md §5.1): the slip estimate is 0.0119 [0.0072, 0.0141] for a truth
-// of 0.015, and the fit residual falls by 43% (0.65 -> 0.37), short of 50%. With 1 s of data the
-// slip realisations of the measured and twin records differ enough to bias it, and the profile
-// interval, which ignores the twin's own realisation, is too narrow. Disabled, not loosened.
+// The brief's criteria for slip: estimate within 10% or a 95% interval holding the truth, and
+// the fit residual halved. A single-seed twin missed both (0.0119 [0.0072, 0.0141], cut 43%);
+// the twin replicates and the bootstrap interval are what make them hold (docs/update.md §5.1).
 TEST(HiddenEffectsTest, SlipEstimateWithinTenPercentAndFitResidualHalves) {
   const UpdateResult r = RunHidden(Declared(), [](twin::TwinParameters* p) {
     p->effects.slip_std_fraction = 0.015;
@@ -140,7 +139,8 @@ TEST(HiddenEffectsTest, UnbalanceIsNamedOnAHealthyBearing) {
   EXPECT_LE(r.final_fit.combined, kMinResidualCut * r.initial_fit.combined);
 }
 
-// Known failure: the unbalance estimate comes out near 2e-3 kg·m for a truth of 1e-3.
+// At this level the 1× line is only 2–12 times its noise floor, so the measured record's own
+// noise moves the estimate (0.0018 here); the bootstrap interval must hold the truth.
 TEST(HiddenEffectsTest, UnbalanceEstimateWithinTenPercent) {
   const UpdateResult r = RunHidden(Declared(false, 0.0), [](twin::TwinParameters* p) {
     p->effects.unbalance_kg_m = 1e-3;
