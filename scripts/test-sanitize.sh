@@ -34,7 +34,7 @@ built=$(date +%s)
 # halt_on_error: a UBSan report ends the process with an error instead of scrolling past.
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1"
-args=(--test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS" --timeout 1800)
+args=(--test-dir "$BUILD_DIR" --output-on-failure --no-tests=error -j "$JOBS" --timeout 1800)
 if [ -n "$CTEST_EXCLUDE_LABELS" ]; then args+=(-LE "$CTEST_EXCLUDE_LABELS"); fi
 rc=0
 ctest "${args[@]}" "$@" || rc=$?

@@ -5,9 +5,10 @@ cd "$(dirname "$0")/.."
 BUILD_DIR="${BUILD_DIR:-build}"
 JOBS="${JOBS:-2}"
 bash scripts/setup.sh
-cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release
+# Tests and benches on explicitly: scripts/run.sh configures the same folder without them.
+cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release -DBT_BUILD_TESTS=ON -DBT_BUILD_BENCH=ON
 cmake --build "$BUILD_DIR" -j "$JOBS"
-ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS" --timeout 600
+ctest --test-dir "$BUILD_DIR" --output-on-failure --no-tests=error -j "$JOBS" --timeout 600
 # The same suite under ASan + UBSan (one clang build, which also holds the fuzz targets), then
 # every fuzz target for 30 s as a smoke test (docs/reliability.md). SKIP_HARDENING=1 skips both
 # for a quick local run; CI never sets it.
