@@ -1,5 +1,6 @@
 #include "common/json_schema.h"
 
+#include <cmath>
 #include <set>
 
 #include "common/error.h"
@@ -15,7 +16,15 @@ bool IsType(const json& v, const std::string& type) {
   if (type == "string") return v.is_string();
   if (type == "boolean") return v.is_boolean();
   if (type == "null") return v.is_null();
-  if (type == "integer") return v.is_number_integer() || (v.is_number_float() && v.get<double>() == static_cast<double>(static_cast<long long>(v.get<double>())));
+  if (type == "integer") {
+    if (v.is_number_integer()) return true;
+    if (!v.is_number_float()) return false;
+    // A float counts as an integer only when integral and inside the 32-bit range: the loaders
+    // read integer fields into int, and casting a larger double is undefined behaviour (found by
+    // fuzz_calibration_json: 4.09444e+36, docs/reliability.md finding 7).
+    const double d = v.get<double>();
+    return std::isfinite(d) && std::abs(d) <= 2147483647.0 && std::trunc(d) == d;
+  }
   if (type == "number") return v.is_number();
   throw ConfigError("JSON schema: unknown type '" + type + "'");
 }

@@ -102,6 +102,19 @@ TEST(Provenance, CommandLineQuotesSpaces) {
 namespace {
 
 // Each supported keyword accepts a conforming document and names the path of a violation.
+// Found by fuzz_calibration_json (docs/reliability.md finding 7): the "integer" check cast a
+// float such as 4.09444e+36 to long long, which is undefined behaviour (UBSan). Integral floats
+// count only inside the 32-bit range the loaders read into.
+TEST(JsonSchema, IntegerTypeOfHugeAndFractionalFloats) {
+  const auto schema = nlohmann::json::parse(R"({"type": "integer"})");
+  EXPECT_TRUE(bt::ValidateJsonSchema(schema, nlohmann::json::parse("3")).empty());
+  EXPECT_TRUE(bt::ValidateJsonSchema(schema, nlohmann::json::parse("3.0")).empty());
+  EXPECT_FALSE(bt::ValidateJsonSchema(schema, nlohmann::json::parse("2.5")).empty());
+  EXPECT_FALSE(bt::ValidateJsonSchema(schema, nlohmann::json::parse("4.09444e+36")).empty());
+  EXPECT_FALSE(bt::ValidateJsonSchema(schema, nlohmann::json::parse("-1e300")).empty());
+  EXPECT_FALSE(bt::ValidateJsonSchema(schema, nlohmann::json::parse("\"3\"")).empty());
+}
+
 TEST(JsonSchema, AcceptsAndRejects) {
   const nlohmann::json schema = nlohmann::json::parse(R"({
     "type": "object", "required": ["v", "xs"], "additionalProperties": false,
