@@ -1,8 +1,10 @@
 #include "calibrate/calibration_json.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 #include "calibrate/internal/schema_text.h"
 #include "common/atomic_file.h"
@@ -306,6 +308,18 @@ Calibration CalibrationFromJson(const json& j, const std::string& source) {
     for (const auto& in : pv.at("inputs"))
       c.provenance.inputs.push_back({in.at("path").get<std::string>(), in.at("sha256").get<std::string>()});
     for (const auto& n : j.at("notes")) c.notes.push_back(n.get<std::string>());
+    // ConfidenceBand reads covariance[i][j] for i, j < num_fitted (at most c0, c1, φ): refuse
+    // a matrix of another shape (fuzz_calibration_json, docs/reliability.md finding 8).
+    for (const auto& [key, law] : {std::pair<const char*, const fit::DegradationFit*>{"indicator_law", &c.indicator_law},
+                                   {"degradation_curve", &c.defect_law}}) {
+      const std::size_t n = static_cast<std::size_t>(std::max(law->num_fitted, 0));
+      bool square = law->covariance.empty() || law->covariance.size() == n;
+      for (const auto& row : law->covariance) square = square && row.size() == n;
+      if (law->num_fitted < 1 || law->num_fitted > 3 || !square)
+        throw DataError("'" + source + "': " + key + ".num_fitted = " + std::to_string(law->num_fitted) +
+                        " with a " + std::to_string(law->covariance.size()) + "-row covariance; need 1 to 3 "
+                        "fitted parameters and a square covariance of that size (or none)");
+    }
     // ToJson, generate and the report index snapshots[fpt.index]; refuse what would overrun.
     if (!c.trend.snapshots.empty() && c.fpt.index >= c.trend.snapshots.size())
       throw DataError("'" + source + "': fpt.index = " + std::to_string(c.fpt.index) + " but there are only " +

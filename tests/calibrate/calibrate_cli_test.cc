@@ -15,6 +15,7 @@
 #include "common/data_root.h"
 #include "ingest/recording.h"
 #include "ingest/write_recording.h"
+#include "support/fresh_dir.h"
 
 namespace bt::calibrate {
 namespace {
@@ -38,12 +39,7 @@ CliResult Exec(const std::string& args) {
   return r;
 }
 
-fs::path FreshDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("bt_calcli_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path FreshDir(const std::string& name) { return bt::test_support::FreshDir("bt_calcli_", name); }
 
 nlohmann::json ReadJson(const fs::path& p) {
   std::ifstream in(p);

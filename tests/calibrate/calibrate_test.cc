@@ -10,34 +10,17 @@
 #include "calibrate/calibration_json.h"
 #include "calibrate/generate.h"
 #include "common/error.h"
+#include "support/fresh_dir.h"
+#include "support/known_run.h"
 
 namespace bt::calibrate {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path FreshDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("bt_calibrate_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path FreshDir(const std::string& name) { return bt::test_support::FreshDir("bt_calibrate_", name); }
 
-// A short XJTU-like run: healthy for 15 minutes, then a spall growing exponentially from
-// 0.3 mm to 1 mm over the remaining 24 minutes.
-SyntheticRun KnownRun() {
-  SyntheticRun s;
-  s.snapshot_length = 8192;
-  s.num_snapshots = 40;
-  s.interval_s = 60;
-  s.onset_s = 15 * 60;
-  s.initial_width_m = 0.3e-3;
-  s.rate_per_s = std::log(1.0 / 0.3) / (24 * 60.0);
-  s.max_width_m = 1.5e-3;
-  s.noise_std_g = 0.5;
-  s.seed = 11;
-  return s;
-}
+SyntheticRun KnownRun() { return test_support::KnownShortRun(); }
 
 class KnownTruth : public ::testing::Test {
  protected:
@@ -126,6 +109,26 @@ TEST_F(KnownTruth, JsonRoundTripAndSchema) {
   nlohmann::json missing = j;
   missing.erase("degradation_curve");
   EXPECT_THROW(CalibrationFromJson(missing, "missing.json"), DataError);
+  // Found by fuzz_calibration_json (docs/reliability.md finding 8): a covariance smaller than
+  // num_fitted made ConfidenceBand read past it (ASan heap-buffer-overflow in ToJson).
+  for (int rows : {0, 1}) {
+    nlohmann::json small = j;
+    auto& cov = small["degradation_curve"]["covariance"];
+    cov = nlohmann::json::array();
+    for (int r = 0; r < rows; ++r) cov.push_back(nlohmann::json::array({1e-9}));
+    small["degradation_curve"]["num_fitted"] = 2;
+    if (rows == 0) {
+      EXPECT_NO_THROW(CalibrationFromJson(small, "nocov.json"));  // No covariance: no band.
+      continue;
+    }
+    try {
+      CalibrationFromJson(small, "small.json");
+      ADD_FAILURE() << "a 1x1 covariance for 2 fitted parameters was accepted";
+    } catch (const DataError& e) {
+      EXPECT_NE(std::string(e.what()).find("small.json"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("degradation_curve.num_fitted"), std::string::npos) << e.what();
+    }
+  }
 }
 
 // generate, then calibrate on the generated run, gives back the same curve within its

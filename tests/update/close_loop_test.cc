@@ -20,35 +20,24 @@
 #include "common/error.h"
 #include "ingest/catalog.h"
 #include "update/close_loop.h"
+#include "support/fresh_dir.h"
+#include "support/known_run.h"
 
 namespace bt::update {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path FreshDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("bt_close_loop_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path FreshDir(const std::string& name) { return bt::test_support::FreshDir("bt_close_loop_", name); }
 
 constexpr double kLineG = 0.2;  // Hidden 50 Hz line [g], beside 0.5 g of sensor noise.
 
 TEST(CloseLoopTest, NamesTheLineInterferenceTheCalibrationWasNotTold) {
   const fs::path dir = FreshDir("line");
-  calibrate::SyntheticRun s;
+  calibrate::SyntheticRun s = test_support::KnownShortRun();
   s.snapshot_length = 16384;  // 0.64 s at 25.6 kHz: halves of 0.32 s resolve 50 Hz from 1×.
-  s.num_snapshots = 40;
-  s.interval_s = 60;
-  s.onset_s = 15 * 60;
-  s.initial_width_m = 0.3e-3;
-  s.rate_per_s = std::log(1.0 / 0.3) / (24 * 60.0);
-  s.max_width_m = 1.5e-3;
-  s.noise_std_g = 0.5;
   s.effects.line_frequency_hz = 50;
   s.effects.line_harmonic_amplitudes_g = {kLineG};
-  s.seed = 11;
   const calibrate::RunSource run = calibrate::WriteSyntheticRun(s, dir / "run", 2, Progress(true));
   calibrate::CalibrateOptions co;
   co.seed = 5;
