@@ -10,9 +10,11 @@ cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release -DBT_BUILD_TESTS=ON -DBT_B
 cmake --build "$BUILD_DIR" -j "$JOBS"
 ctest --test-dir "$BUILD_DIR" --output-on-failure --no-tests=error -j "$JOBS" --timeout 600
 # The same suite under ASan + UBSan (one clang build, which also holds the fuzz targets), then
-# every fuzz target for 30 s as a smoke test (docs/reliability.md). SKIP_HARDENING=1 skips both
-# for a quick local run; CI never sets it.
+# every fuzz target for 100,000 seeded executions (at most 30 s) as a smoke test
+# (docs/reliability.md). SKIP_HARDENING=1 skips both for a quick local run; CI never sets it.
 if [ "${SKIP_HARDENING:-0}" != 1 ]; then
   BUILD_DIR=build-asan JOBS="$JOBS" bash scripts/test-sanitize.sh
-  BUILD_DIR=build-asan JOBS="$JOBS" bash scripts/fuzz.sh 30
+  # A fixed seed and run count make the smoke run repeatable (the same inputs on every machine),
+  # so CI is not red by luck; the open-ended campaigns are `bash scripts/fuzz.sh 600`.
+  BUILD_DIR=build-asan JOBS="$JOBS" FUZZ_ARGS="-seed=1 -runs=100000" bash scripts/fuzz.sh 30
 fi

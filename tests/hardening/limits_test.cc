@@ -147,6 +147,15 @@ TEST(Limits, MatHeaderWithAbsurdDimensionsIsRefused) {
     msg = DataErrorOf([&] { bt::ingest::ReadRecording(f, Format::kCwru); });
     EXPECT_NE(msg.find("nzmax"), std::string::npos) << msg;
   }
+  // A function handle (class 16) of 2^30 elements: matio allocates one pointer per element
+  // (fuzz_cwru_mat in the CI smoke run, 2026-12-22: malloc of 8 GiB).
+  WriteBytes(f, Mat5Header() + Mat5Matrix(16, {0x40000010, 1}, "X105_DE_time", ""));
+  msg = DataErrorOf([&] { bt::ingest::ReadRecording(f, Format::kCwru); });
+  EXPECT_NE(msg.find("'X105_DE_time' declares 1073741840x1"), std::string::npos) << msg;
+  // A class byte that is no MATLAB class.
+  WriteBytes(f, Mat5Header() + Mat5Matrix(99, {1, 1}, "X105_DE_time", ""));
+  msg = DataErrorOf([&] { bt::ingest::ReadRecording(f, Format::kCwru); });
+  EXPECT_NE(msg.find("unknown MATLAB array class 99"), std::string::npos) << msg;
   // A nested struct array: the message names the path.
   const fs::path p = tmp / "paderborn/N15_M07_F10_KA01_1.mat";
   WriteBytes(p, Mat5Header() + Mat5Struct("N15_M07_F10_KA01_1", {1, 1}, {"Y"},

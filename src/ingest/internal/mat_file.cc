@@ -208,13 +208,19 @@ class MatTreeCheck {
       }
       return;
     }
-    if (mx_class != 1 && mx_class != 2 && mx_class != 3) return;  // function handles, opaque: leave.
+    // matio reads a function handle (class 16) like a cell: an array of nelems pointers, then
+    // each element (fuzz_cwru_mat: a 2^30-element handle made it malloc 8 GiB). Opaque objects
+    // (17) and the empty class (0) it skips; any other class is not a MATLAB class.
+    const bool cell_like = mx_class == 1 || mx_class == 16;
+    if (mx_class == 0 || mx_class == 17) return;
+    if (!cell_like && mx_class != 2 && mx_class != 3)
+      Fail(where, "has unknown MATLAB array class " + std::to_string(mx_class));
     std::vector<std::string> fields;
     if (mx_class == 3) {  // Object: class name first.
       MatElement class_name;
       if (!Next(&p, end, &class_name)) Fail(where, "has no class name");
     }
-    if (mx_class != 1) {
+    if (!cell_like) {
       MatElement len_el, names_el;
       if (!Next(&p, end, &len_el) || len_el.type != kMiInt32 || len_el.nbytes != 4)
         Fail(where, "has no field name length");
@@ -228,13 +234,13 @@ class MatTreeCheck {
         fields.push_back(n.substr(0, n.find('\0')));
       }
     }
-    const std::uint64_t per = mx_class == 1 ? 1 : fields.size();
+    const std::uint64_t per = cell_like ? 1 : fields.size();
     if (nelems > left() / 8 / per) too_big(std::to_string(left()) + " bytes for its " +
-                                          (mx_class == 1 ? "cells" : "fields"));
+                                          (cell_like ? "cells" : "fields"));
     for (std::uint64_t i = 0; i < nelems; ++i) {
       for (std::uint64_t f = 0; f < per; ++f) {
         const std::string child = var + (nelems > 1 ? "(" + std::to_string(i + 1) + ")" : "") +
-                                  (mx_class == 1 ? "{" + std::to_string(i + 1) + "}" : "." + fields[f]);
+                                  (cell_like ? "{" + std::to_string(i + 1) + "}" : "." + fields[f]);
         MatElement c;
         if (!Next(&p, end, &c) || c.type != kMiMatrix)
           Fail("variable '" + child + "'", "is missing or truncated");
