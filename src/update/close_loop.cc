@@ -10,11 +10,11 @@
 namespace bt::update {
 namespace {
 
+// The calibration spells its family as FamilyName does; "ftf" (cage) has no envelope family.
 Family FamilyFor(const std::string& fault_family) {
-  if (fault_family == "bpfo") return Family::kBpfo;
-  if (fault_family == "bpfi") return Family::kBpfi;
-  if (fault_family == "bsf_2x") return Family::kBsf2x;
-  return Family::kNone;  // "ftf" (cage): no envelope family of the library follows it.
+  for (Family f : {Family::kBpfo, Family::kBpfi, Family::kBsf2x})
+    if (fault_family == FamilyName(f)) return f;
+  return Family::kNone;
 }
 
 }  // namespace
