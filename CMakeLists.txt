@@ -51,35 +51,62 @@ if(NOT _git_dirty STREQUAL "")
 endif()
 
 # bt_library(NAME module SOURCES ... DEPS ...): one library per src/<module>.
+# Installed as libbearingtwin_<module>.a and exported as bearingtwin::<module> (cmake/install.cmake);
+# bearingtwin::<module> is also an alias in the build. Position-independent, because the Python
+# module (python/) links them into a shared object.
 function(bt_library name)
   cmake_parse_arguments(A "" "" "SOURCES;DEPS" ${ARGN})
   add_library(bt_${name} STATIC ${A_SOURCES})
-  target_include_directories(bt_${name} PUBLIC ${CMAKE_SOURCE_DIR}/src)
+  add_library(bearingtwin::${name} ALIAS bt_${name})
+  target_include_directories(bt_${name} PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/src>
+                                               $<INSTALL_INTERFACE:include/bearingtwin>)
   target_link_libraries(bt_${name} PUBLIC ${A_DEPS})
+  target_compile_features(bt_${name} PUBLIC cxx_std_20)
+  set_target_properties(bt_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME ${name}
+                                              OUTPUT_NAME bearingtwin_${name})
+  set_property(GLOBAL APPEND PROPERTY BT_LIBRARIES bt_${name})
 endfunction()
 
-# bt_test(NAME SOURCES ... DEPS ... [LABEL l]): one GoogleTest executable registered with ctest.
-# One label only: gtest_discover_tests passes PROPERTIES through a command line that splits a
-# label list into key-value pairs, so a second label would silently become a bogus property.
+# bt_test(NAME SOURCES ... DEPS ... [LABEL l] [TIMEOUT s]): one GoogleTest executable registered
+# with ctest. One label only: gtest_discover_tests passes PROPERTIES through a command line that
+# splits a label list into key-value pairs, so a second label would silently become a bogus
+# property. Every test case gets an explicit TIMEOUT (default BT_TEST_TIMEOUT_S, 120 s: at least
+# 3x the idle time of any test that uses it, docs/performance.md); sanitizer builds run about
+# 5-10x slower, so their timeouts are BT_SANITIZE_TIMEOUT_FACTOR (10) times longer.
+set(BT_TEST_TIMEOUT_S 120 CACHE STRING "Default ctest TIMEOUT of a test case [s]")
+set(BT_SANITIZE_TIMEOUT_FACTOR 10 CACHE STRING "Timeout multiplier in sanitizer builds")
 function(bt_test name)
   cmake_parse_arguments(A "" "TIMEOUT;LABEL" "SOURCES;DEPS" ${ARGN})
+  if(NOT A_TIMEOUT)
+    set(A_TIMEOUT ${BT_TEST_TIMEOUT_S})
+  endif()
+  if(BT_SANITIZE)
+    math(EXPR A_TIMEOUT "${A_TIMEOUT} * ${BT_SANITIZE_TIMEOUT_FACTOR}")
+  endif()
   add_executable(${name} ${A_SOURCES})
   target_link_libraries(${name} PRIVATE ${A_DEPS} GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE
       BT_SOURCE_DIR="${CMAKE_SOURCE_DIR}" BT_BINARY_DIR="${CMAKE_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-      PROPERTIES LABELS "${A_LABEL}" ENVIRONMENT "BT_BIN_DIR=${CMAKE_BINARY_DIR}/bin")
+  # An empty LABELS value would shift every later key onto a value: list it only when set.
+  set(props TIMEOUT ${A_TIMEOUT} ENVIRONMENT "BT_BIN_DIR=${CMAKE_BINARY_DIR}/bin")
+  if(A_LABEL)
+    list(APPEND props LABELS ${A_LABEL})
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${props})
 endfunction()
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 # Modules in data-flow order; each src/<module> has its own CMakeLists.txt.
-foreach(module common ingest signal twin fit calibrate update)
+set(BT_MODULES common ingest signal twin identify fit calibrate prognosis update fleet)
+foreach(module ${BT_MODULES})
   if(EXISTS ${CMAKE_SOURCE_DIR}/src/${module}/CMakeLists.txt)
     add_subdirectory(src/${module})
   endif()
 endforeach()
+# Static-link order (users first) for the pkg-config file.
+set(BT_MODULES_LINK_ORDER fleet update prognosis calibrate fit identify twin signal ingest common)
 
 file(GLOB _app_dirs LIST_DIRECTORIES true ${CMAKE_SOURCE_DIR}/apps/*)
 foreach(dir ${_app_dirs})
@@ -87,6 +114,9 @@ foreach(dir ${_app_dirs})
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+add_subdirectory(python)
+include(${CMAKE_SOURCE_DIR}/cmake/install.cmake)
 
 if(BT_BUILD_TESTS)
   include(CTest)

@@ -8,10 +8,15 @@ PACKAGES=(
   libceres-dev libeigen3-dev libnlopt-cxx-dev libfftw3-dev libcli11-dev nlohmann-json3-dev
   libmatio-dev zlib1g-dev libsundials-dev libgtest-dev libgmock-dev libbenchmark-dev
   python3-numpy python3-scipy python3-pandas time bc
-  clang libclang-rt-14-dev llvm-14
+  clang libclang-rt-14-dev llvm-14 clang-format-14
+  libopenmpi-dev openmpi-bin
+  pybind11-dev python3-pybind11 python3-dev python3-pytest chromium python3-pil
 )
 # clang with compiler-rt (libFuzzer, ASan, UBSan) and llvm-symbolizer: the sanitizer and fuzz
-# stages of scripts/test.sh (docs/reliability.md).
+# stages of scripts/test.sh (docs/reliability.md). Open MPI: fleet runs under mpirun
+# (docs/fleet.md); optional at build time. pybind11 and pytest: the Python module and its
+# tests (docs/python.md); chromium and python3-pil (reads its screenshots): the headless check of
+# the HTML reports (docs/install.md).
 
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi

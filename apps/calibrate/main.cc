@@ -5,7 +5,9 @@
 #include "update/close_loop.h"
 #include "common/app_main.h"
 #include "common/error.h"
+#include "common/fleet_flags.h"
 #include "common/provenance.h"
+#include "fleet/calibrate_fleet.h"
 
 int main(int argc, char** argv) {
   bt::calibrate::CalibrateJob job;
@@ -42,6 +44,13 @@ int main(int argc, char** argv) {
   app.add_option("--close-loop-json", loop.json_out, "Update JSON (default <out stem>.update.json)");
   app.add_option("--close-loop-report", loop.report_dir, "Folder for the update report");
   app.add_flag("--quiet", job.quiet, "No progress on stderr");
+  bt::fleet::CalibrateFleet fleet;
+  app.add_option("--manifest", fleet.manifest, "CSV of runs, one calibration each (docs/fleet.md)")
+      ->excludes("--dataset")->excludes("--folder")->excludes("--out")->excludes("--report")
+      ->excludes("--close-loop");
+  app.add_option("--out-dir", fleet.fleet.out_dir, "Output folder of a --manifest run: DIR/<id>/, summaries")
+      ->needs("--manifest");
+  bt::app::AddFleetFlags(app, fleet.fleet);
   BT_CLI_PARSE(app, argc, argv);
   bt::app::KeepLargeBuffersOutOfHeap();
   if (!dataset.empty()) {
@@ -62,6 +71,12 @@ int main(int argc, char** argv) {
     return bt::app::RunMain("calibrate", [] {
       throw bt::ConfigError("--close-loop-json and --close-loop-report need --close-loop");
     });
+  }
+  if (!fleet.manifest.empty()) {
+    fleet.base = job;
+    fleet.fleet.quiet = job.quiet;
+    fleet.fleet.command_line = job.command_line;
+    return bt::app::RunFleetMain("calibrate", [&] { return bt::fleet::RunCalibrateManifest(fleet); });
   }
   return bt::app::RunMain("calibrate", [&] { bt::calibrate::RunCalibrateJob(job); });
 }

@@ -7,9 +7,12 @@
 
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <functional>
+#include <string>
 
 #include "common/error.h"
+#include "common/provenance.h"
 
 namespace bt::app {
 
@@ -18,6 +21,15 @@ namespace bt::app {
 /// peak memory grow with the number of snapshots (48 MiB at 113 snapshots, 100 MiB at 339).
 /// A fixed threshold keeps them in mmap, so peak memory stays flat (docs/performance.md).
 inline void KeepLargeBuffersOutOfHeap() { mallopt(M_MMAP_THRESHOLD, 64 * 1024); }
+
+/// `--version`: "<tool> (bearingtwin) <version>, git <commit>", the same two values that every
+/// exported result records as provenance (docs/provenance.md).
+inline void AddVersionFlag(CLI::App& app, const char* argv0) {
+  const std::string tool = std::filesystem::path(argv0).filename().string();
+  app.set_version_flag("--version",
+                       tool + " (bearingtwin) " + bt::ToolVersion() + ", git " + bt::GitCommit(),
+                       "Print the version and git commit, then exit");
+}
 
 /// Runs `body` and turns exceptions into an error line on stderr and a non-zero exit code.
 inline int RunMain(const char* tool, const std::function<void()>& body) {
@@ -35,8 +47,10 @@ inline int RunMain(const char* tool, const std::function<void()>& body) {
 
 }  // namespace bt::app
 
-/// Parses argv with CLI11; returns from main with exit code 2 on a usage error, 0 on --help.
+/// Adds --version, parses argv with CLI11; returns from main with exit code 2 on a usage error,
+/// 0 on --help or --version.
 #define BT_CLI_PARSE(app, argc, argv)                                           \
+  bt::app::AddVersionFlag((app), (argv)[0]);                                     \
   try {                                                                          \
     (app).parse((argc), (argv));                                                 \
   } catch (const CLI::ParseError& e) {                                           \

@@ -67,6 +67,21 @@ void BM_Simulate(benchmark::State& state, IntegratorKind kind, double rtol, doub
   Report(state, duration_s, r);
 }
 
+// Issue 11's twin: the bearing carries the load, extended profile, 3 kHz resonator (M = 2).
+void BM_SimulateIssue11(benchmark::State& state, double duration_s) {
+  TwinParameters p = BenchParameters();
+  p.operating.bearing_carries_load = true;
+  p.defect.profile = DefectProfile::kExtended;
+  p.structure.resonator_frequency_hz = 3000;
+  const SimOptions o = BenchOptions(IntegratorKind::kFast, 1e-4, duration_s);
+  SimulationResult r;
+  for (auto _ : state) {
+    r = SimulateWithStats(p, o);
+    benchmark::DoNotOptimize(r.recording.channels.data());
+  }
+  Report(state, duration_s, r);
+}
+
 // The mechanical diagram alone (motor, load, bearing: every continuous state of Simulate),
 // integrated by CVODE with a chosen output mode at Simulate's internal rate. Used to pick
 // CV_NORMAL vs CV_ONE_STEP + CVodeGetDky.
@@ -104,6 +119,7 @@ void BM_CvodeOutputMode(benchmark::State& state, internal::CvodeOutputMode mode,
 // enough that the slowest case stays within a few seconds per repetition.
 BENCHMARK_CAPTURE(BM_Simulate, fast, IntegratorKind::kFast, 1e-4, 1.0, false)
     ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SimulateIssue11, fast_issue11, 1.0)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Simulate, reference_rtol1e-4, IntegratorKind::kReference, 1e-4, 0.25, false)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Simulate, reference_rtol1e-6, IntegratorKind::kReference, 1e-6, 0.1, false)

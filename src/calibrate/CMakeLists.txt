@@ -6,4 +6,4 @@ file(READ ${_bt_schema} BT_SCHEMA_TEXT)
 file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/schema_text.cc
      CONTENT "// Generated from docs/calibration.schema.json. Do not edit.\n#include \"calibrate/internal/schema_text.h\"\nnamespace bt::calibrate::internal {\nconst char kCalibrationSchemaText[] = R\"bt_schema(@BT_SCHEMA_TEXT@)bt_schema\";\n}\n" @ONLY)
 bt_library(calibrate SOURCES ${BT_CALIBRATE_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/schema_text.cc
-           DEPS bt_fit bt_twin bt_signal bt_ingest bt_common nlohmann_json::nlohmann_json Threads::Threads)
+           DEPS bt_fit bt_identify bt_twin bt_signal bt_ingest bt_common nlohmann_json::nlohmann_json Threads::Threads)

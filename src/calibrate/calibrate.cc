@@ -5,11 +5,18 @@
 #include <sstream>
 
 #include "common/error.h"
+#include "ingest/read_recording.h"
+#include "twin/simulate.h"
 
 namespace bt::calibrate {
 namespace {
 
 constexpr double kStandardGravity = 9.80665;  // g → m/s², the paper's unit for A(t).
+constexpr std::size_t kMinIdentifySamples = 2048;
+// Spalls the twin is probed with before its resonator is moved, and how close two resonances
+// must be to count as one mode (the identification itself scatters by about 1%).
+constexpr double kProbeWidths_m[] = {0.2e-3, 0.5e-3, 1.0e-3};
+constexpr double kSameModeFraction = 0.05;
 
 double MedianOf(std::vector<double> v) {
   BT_DEMAND(!v.empty());
@@ -42,6 +49,73 @@ std::string Fmt(double v) {
   return s.str();
 }
 
+// Identifies the structure on the snapshot with the largest indicator RMS from the FPT on (the
+// one whose impacts ring the structure hardest) and applies it to `base` when the record shows
+// a resonance. The map calibrates its own noise, so only the resonance and damping are taken.
+void IdentifyRunStructure(const RunSource& run, const CalibrateOptions& options, const Progress& progress,
+                          Calibration* c, twin::TwinParameters* base) {
+  const auto& snaps = c->trend.snapshots;
+  std::size_t best = c->fpt.index;
+  for (std::size_t i = c->fpt.index; i < snaps.size(); ++i)
+    if (c->indicator_g[i] > c->indicator_g[best]) best = i;
+  c->structure_snapshot = snaps[best].file;
+  ingest::ReadOptions ro;
+  ro.channel = c->indicator_channel;
+  ro.max_rows = options.trend.max_rows;
+  const ingest::Recording rec = ingest::ReadRecording(run.folder / snaps[best].file, run.format, ro);
+  const auto& x = rec.channels.front().samples;
+  // The kurtogram needs 256 samples, and a resonance fit a few hundred bins: an XJTU-SY
+  // excerpt of ~400 rows is too short for either.
+  if (x.size() < kMinIdentifySamples) {
+    c->notes.push_back("structure not identified: snapshot '" + snaps[best].file + "' has only " +
+                       std::to_string(x.size()) + " samples (at least " + std::to_string(kMinIdentifySamples) +
+                       " are needed); the parameter set's resonator is kept");
+    return;
+  }
+  identify::StructureOptions so = options.structure;
+  if (so.line_spacing_hz == 0) so.line_spacing_hz = c->trend.fault_frequency_hz;
+  if (so.min_band_hz == 0) so.min_band_hz = 4 * c->trend.fault_frequency_hz;
+  c->structure = identify::IdentifyStructure(x, rec.sample_rate_hz, so);
+  const identify::IdentifiedStructure& s = *c->structure;
+  progress.Report("calibrate: structure from '" + snaps[best].file + "': resonance " + Fmt(s.resonance_hz) +
+                  " Hz, damping " + Fmt(s.damping_ratio) + ", peak/floor " + Fmt(s.peak_to_floor) +
+                  (s.identified ? "" : " (not a clear resonance)"));
+  if (!s.identified) {
+    c->notes.push_back("structure: snapshot '" + snaps[best].file + "' shows no clear resonance (peak/floor " +
+                       Fmt(s.peak_to_floor) + "); the parameter set's resonator is kept");
+    return;
+  }
+  // A resonance the parameter set's twin already shows is not the resonator's to move: probe
+  // the twin at the run's condition with spalls across the growth path and identify on it.
+  for (double width_m : kProbeWidths_m) {
+    twin::TwinParameters probe = *base;
+    probe.defect.location = DefectLocationFor(c->trend.fault_family);
+    probe.defect.width_m = width_m;
+    probe.defect.depth_m = options.twin_map.path.depth_m;
+    twin::SimOptions sim;
+    sim.fs_hz = rec.sample_rate_hz;
+    sim.duration_s = x.size() / rec.sample_rate_hz;
+    sim.discard_s = options.twin_map.settle_s;
+    sim.seed = options.seed;
+    const ingest::Recording t = twin::Simulate(probe, sim);
+    const identify::IdentifiedStructure own =
+        identify::IdentifyStructure(t.channels[t.ChannelIndex(options.twin_map.twin_channel)].samples,
+                                    rec.sample_rate_hz, so);
+    if (own.identified && std::fabs(own.resonance_hz - s.resonance_hz) <= kSameModeFraction * s.resonance_hz) {
+      c->notes.push_back("structure: the identified mode " + Fmt(s.resonance_hz) + " Hz is one the twin already "
+                         "has (" + Fmt(own.resonance_hz) + " Hz with a " + Fmt(width_m * 1e3) +
+                         " mm spall); the parameter set's resonator is kept");
+      return;
+    }
+  }
+  twin::TwinParameters p = *base;
+  identify::ApplyStructure(s, &p);
+  base->structure = p.structure;
+  c->structure_applied = true;
+  c->notes.push_back("structure: the twin's resonator is set to the identified mode " + Fmt(s.resonance_hz) +
+                     " Hz (ζ " + Fmt(s.damping_ratio) + ") from snapshot '" + snaps[best].file + "'");
+}
+
 }  // namespace
 
 void CalibrateOptions::Validate() const {
@@ -56,6 +130,7 @@ void CalibrateOptions::Validate() const {
   fpt.Validate();
   indicator_fit.Validate();
   defect_fit.Validate();
+  structure.Validate();
   twin_map.Validate();
   weights.Validate();
 }
@@ -134,10 +209,12 @@ Calibration Calibrate(const RunSource& run, const CalibrateOptions& options,
     c.indicator_law = FitLaw(t, y, options.indicator_fit, "m/s^2", "the RMS trend");
   }
 
-  // Twin map at the run's condition, then d(t).
+  // Structure from the data, then the twin map at the run's condition, then d(t).
+  twin::TwinParameters base = TwinParametersForRun(run, &c.notes);
+  if (options.identify_structure) IdentifyRunStructure(run, options, progress, &c, &base);
   TwinMapOptions mo = options.twin_map;
   mo.seed = options.seed;
-  c.map = BuildTwinMap(TwinParametersForRun(run, &c.notes), c.trend.sample_rate_hz,
+  c.map = BuildTwinMap(base, c.trend.sample_rate_hz,
                        c.trend.snapshot_length, c.healthy_rms_g, c.trend.fault_family, mo, progress);
   for (const auto& note : c.map.notes) c.notes.push_back("twin map: " + note);
   std::vector<ChannelFeatures> healthy;

@@ -19,6 +19,7 @@
 #include "common/provenance.h"
 #include "fit/fit_degradation.h"
 #include "fit/fpt.h"
+#include "identify/identify_structure.h"
 
 namespace bt::calibrate {
 
@@ -31,9 +32,16 @@ struct CalibrateOptions {
   /// A trend whose last-10% RMS is less than this factor above its first-20% RMS is "flat".
   double min_rise_factor = 1.2;
   TrendOptions trend;
-  fit::FptOptions fpt;
-  fit::FitOptions indicator_fit;     ///< Law on the indicator (RMS in m/s², the paper's unit).
-  fit::FitOptions defect_fit;        ///< Law on the defect width d(t).
+  fit::FptOptions fpt = fit::PersistentFptOptions();  ///< FPT with the persistence check.
+  /// Law on the indicator (RMS in m/s², the paper's unit). Growth-law acceptance (positive
+  /// rate, R² floor; docs/fit.md §7): a law that fails it is never exported as usable.
+  fit::FitOptions indicator_fit = fit::GrowthLawOptions();
+  fit::FitOptions defect_fit = fit::GrowthLawOptions();  ///< Law on the defect width d(t).
+  /// Structure identification on the most excited snapshot after the FPT, before the twin
+  /// map (docs/identify.md). line_spacing_hz and min_band_hz at 0 are set from the fault line
+  /// f: spacing f, band 4·f.
+  identify::StructureOptions structure;
+  bool identify_structure = true;
   TwinMapOptions twin_map;
   InversionWeights weights;
   std::uint64_t seed = 1;            ///< Twin-map noise; recorded in the provenance.
@@ -59,6 +67,11 @@ struct Calibration {
   double fpt_time_s = 0;
   double healthy_rms_g = 0;
   fit::DegradationFit indicator_law;    ///< A(t − t_FPT) in m/s².
+  /// The structure identified from `structure_snapshot` (absent when not attempted or the
+  /// snapshot was too short); applied to the twin map when `structure_applied`.
+  std::optional<identify::IdentifiedStructure> structure;
+  std::string structure_snapshot;
+  bool structure_applied = false;
   TwinMap map;
   std::vector<DefectPoint> defect;      ///< One per snapshot.
   fit::DegradationFit defect_law;       ///< d(t − t_FPT) in m.

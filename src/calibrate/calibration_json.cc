@@ -201,6 +201,9 @@ json ToJson(const Calibration& c) {
                {"healthy_mean_g", c.fpt.healthy_mean}, {"healthy_std_g", c.fpt.healthy_std},
                {"threshold_g", c.fpt.threshold}}},
       {"indicator_law", FitToJson(c.indicator_law, "t = run time - fpt.time_s [s]; y = RMS [m/s^2]")},
+      {"structure", {{"snapshot", c.structure_snapshot},
+                     {"applied", c.structure_applied},
+                     {"result", c.structure ? identify::StructureToJson(*c.structure) : json(nullptr)}}},
       {"twin_map", {{"twin_channel", c.map.twin_channel},
                     {"growth_path", {{"width", "geometric grid"},
                                      {"depth_m", c.map.growth_depth_m},
@@ -236,9 +239,12 @@ Calibration CalibrationFromJson(const json& j, const std::string& source) {
   if (!j.is_object() || !j.contains("schema_version"))
     throw DataError("'" + source + "': not a bearingtwin calibration (no schema_version)");
   const std::string version = j.at("schema_version").is_string() ? j.at("schema_version").get<std::string>() : "?";
-  if (version != kCalibrationSchemaVersion)
+  if (version != kCalibrationSchemaVersion && version != kCalibrationSchemaVersion1)
     throw DataError("'" + source + "': schema_version '" + version + "' is not supported; this build reads '" +
-                    kCalibrationSchemaVersion + "'");
+                    kCalibrationSchemaVersion + "' and '" + kCalibrationSchemaVersion1 + "'");
+  // The schema cannot say "required from /2 on"; the loader does.
+  if (version == kCalibrationSchemaVersion && !j.contains("structure"))
+    throw DataError("'" + source + "': missing key \"structure\" (required by " + version + ")");
   const auto errors = ValidateCalibrationSchema(j);
   if (!errors.empty()) {
     std::string msg = "'" + source + "' does not match docs/calibration.schema.json:";
@@ -257,6 +263,12 @@ Calibration CalibrationFromJson(const json& j, const std::string& source) {
     c.run.condition.shaft_speed_hz = j.at("condition").at("shaft_speed_hz").get<double>();
     c.run.condition.radial_load_n = j.at("condition").at("radial_load_n").get<double>();
     c.run.fault = ingest::ParseFaultType(j.at("failed_element").get<std::string>());
+    if (j.contains("structure")) {
+      const json& st = j.at("structure");
+      c.structure_snapshot = st.at("snapshot").get<std::string>();
+      c.structure_applied = st.at("applied").get<bool>();
+      if (!st.at("result").is_null()) c.structure = identify::StructureFromJson(st.at("result"), source);
+    }
     c.trend.sample_rate_hz = j.at("sampling").at("sample_rate_hz").get<double>();
     c.trend.snapshot_length = j.at("sampling").at("snapshot_length").get<long>();
     c.trend.fault_family = j.at("fault_family").at("name").get<std::string>();

@@ -11,14 +11,16 @@
 
 namespace bt::calibrate {
 
-/// The schema_version this build writes and reads.
-inline constexpr const char* kCalibrationSchemaVersion = "bearingtwin.calibration/1";
+/// The schema_version this build writes. It also reads "bearingtwin.calibration/1" (files from
+/// before structure identification: no "structure" object).
+inline constexpr const char* kCalibrationSchemaVersion = "bearingtwin.calibration/2";
+inline constexpr const char* kCalibrationSchemaVersion1 = "bearingtwin.calibration/1";
 
 nlohmann::json ToJson(const Calibration& c);
 
 /// Reads what `generate` and round-trip checks need (run, trend, fits, map, provenance).
 /// Throws DataError naming `source` and the field when the document is not a valid calibration,
-/// including a schema_version other than kCalibrationSchemaVersion.
+/// including a schema_version other than kCalibrationSchemaVersion(1).
 Calibration CalibrationFromJson(const nlohmann::json& j, const std::string& source);
 
 /// Reads and parses a calibration file (DataError naming the file on any problem).

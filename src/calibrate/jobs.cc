@@ -1,7 +1,5 @@
 #include "calibrate/jobs.h"
 
-#include <unistd.h>
-
 #include <cstdio>
 #include <iostream>
 
@@ -10,6 +8,7 @@
 #include "calibrate/report.h"
 #include "common/data_root.h"
 #include "common/error.h"
+#include "common/temp_dir.h"
 #include "ingest/catalog.h"
 
 namespace bt::calibrate {
@@ -22,24 +21,6 @@ std::string F(double v, int digits = 4) {
   std::snprintf(buf, sizeof buf, "%.*g", digits, v);
   return buf;
 }
-
-// A temporary folder removed when the job ends, whatever happens.
-class TempDir {
- public:
-  explicit TempDir(const std::string& stem) {
-    path_ = fs::temp_directory_path() / (stem + "." + std::to_string(::getpid()));
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
 
 // A stand-in for a catalog run whose files are absent, shaped like it: same bearing,
 // condition, failed element, rate, snapshot count and interval.
@@ -69,6 +50,38 @@ SyntheticRun SyntheticLike(const ingest::RunSpec& spec, const CalibrateJob& job)
 
 }  // namespace
 
+RunSource CatalogRunSource(const ingest::RunSpec& spec) {
+  RunSource run;
+  run.dataset = spec.dataset;
+  run.run_id = spec.run_id;
+  run.format = spec.format;
+  run.folder = spec.folder;
+  run.bearing = spec.bearing;
+  run.condition = spec.condition;
+  run.fault = spec.failed_element;
+  run.sample_rate_hz = 0;
+  return run;
+}
+
+RunSource FolderRunSource(const fs::path& folder, const std::string& format, const std::string& bearing,
+                          double rpm, double load_n, const std::string& fault) {
+  if (folder.empty()) throw ConfigError("give --dataset NAME RUN or --folder DIR");
+  if (bearing.empty()) throw ConfigError("--folder needs --bearing (one of the catalog ids)");
+  if (!(rpm > 0)) throw ConfigError("--folder needs --rpm > 0");
+  RunSource run;
+  run.dataset = "folder";
+  run.run_id = folder.filename().empty() ? folder.parent_path().filename().string() : folder.filename().string();
+  run.format = ingest::ParseFormat(format.empty() ? "xjtu" : format);
+  run.folder = folder;
+  run.bearing = ingest::CatalogBearing(bearing);
+  run.condition.shaft_speed_hz = rpm / 60.0;
+  run.condition.radial_load_n = load_n;
+  run.fault = ingest::ParseFaultType(fault);
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec)) throw DataError("'" + folder.string() + "': no such folder");
+  return run;
+}
+
 Calibration RunCalibrateJob(const CalibrateJob& job) {
   const Progress progress(job.quiet);
   RunSource run;
@@ -78,14 +91,7 @@ Calibration RunCalibrateJob(const CalibrateJob& job) {
     const auto root = ResolveDataRoot(job.data_root);
     const ingest::RunSpec spec = ingest::ResolveRun(job.dataset, job.run_id, root ? *root : fs::path("."));
     default_out = fs::path("results") / (spec.dataset + "_" + spec.run_id + ".json");
-    run.dataset = spec.dataset;
-    run.run_id = spec.run_id;
-    run.format = spec.format;
-    run.folder = spec.folder;
-    run.bearing = spec.bearing;
-    run.condition = spec.condition;
-    run.fault = spec.failed_element;
-    run.sample_rate_hz = 0;
+    run = CatalogRunSource(spec);
     std::error_code ec;
     if (!root || !fs::is_directory(spec.folder, ec)) {
       const std::string help = ingest::MissingDataHelp(spec.dataset);
@@ -118,21 +124,7 @@ Calibration RunCalibrateJob(const CalibrateJob& job) {
                           job.fault + "' (--fault)");
     }
   } else {
-    if (job.folder.empty()) throw ConfigError("give --dataset NAME RUN or --folder DIR");
-    if (job.bearing.empty()) throw ConfigError("--folder needs --bearing (one of the catalog ids)");
-    if (!(job.rpm > 0)) throw ConfigError("--folder needs --rpm > 0");
-    run.dataset = "folder";
-    run.run_id = job.folder.filename().empty() ? job.folder.parent_path().filename().string()
-                                               : job.folder.filename().string();
-    run.format = ingest::ParseFormat(job.format.empty() ? "xjtu" : job.format);
-    run.folder = job.folder;
-    run.bearing = ingest::CatalogBearing(job.bearing);
-    run.condition.shaft_speed_hz = job.rpm / 60.0;
-    run.condition.radial_load_n = job.load_n;
-    run.fault = ingest::ParseFaultType(job.fault);
-    std::error_code ec;
-    if (!fs::is_directory(job.folder, ec))
-      throw DataError("'" + job.folder.string() + "': no such folder");
+    run = FolderRunSource(job.folder, job.format, job.bearing, job.rpm, job.load_n, job.fault);
     default_out = fs::path("results") / ("folder_" + run.run_id + ".json");
   }
   const fs::path out = job.out.empty() ? default_out : job.out;
@@ -150,6 +142,7 @@ Calibration RunCalibrateJob(const CalibrateJob& job) {
   if (run.synthetic) c.run.folder = "synthetic (removed after the run)";
   SaveCalibration(c, out);
   if (write_after) write_after();
+  if (!job.print_summary) return c;
 
   const auto* c1 = c.defect_law.FindParameter("c1");
   const auto* a1 = c.indicator_law.FindParameter("c1");

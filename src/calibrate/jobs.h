@@ -9,6 +9,7 @@
 
 #include "calibrate/calibrate.h"
 #include "calibrate/generate.h"
+#include "ingest/catalog.h"
 
 namespace bt::calibrate {
 
@@ -28,6 +29,7 @@ struct CalibrateJob {
   std::filesystem::path out;           ///< "" = results/<dataset>_<run>.json.
   std::filesystem::path report_dir;    ///< "" = no report.
   bool quiet = false;
+  bool print_summary = true;           ///< The result lines on stdout (fleet runs: off).
   /// When the catalog run's data are absent: show the job on a twin-generated run (true), or
   /// stop with the missing-data error (false).
   bool synthetic_if_missing = true;
@@ -44,6 +46,15 @@ struct CalibrateJob {
                                                                const std::filesystem::path& out)>;
   AfterCalibration after_calibration;
 };
+
+/// The source of a catalog run (its data need not exist; ingest::RequireRunData checks).
+RunSource CatalogRunSource(const ingest::RunSpec& spec);
+
+/// The source of a plain folder of snapshots (`--folder`): ConfigError for a missing flag,
+/// DataError when the folder does not exist. `format` "" = "xjtu".
+RunSource FolderRunSource(const std::filesystem::path& folder, const std::string& format,
+                          const std::string& bearing, double rpm, double load_n,
+                          const std::string& fault);
 
 /// Resolves the run, calibrates, runs `after_calibration` if set, writes the JSON (atomically)
 /// and the report, prints a summary to stdout. Returns the calibration.

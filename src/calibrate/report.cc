@@ -10,6 +10,7 @@
 #include "calibrate/twin_map.h"
 #include "common/atomic_file.h"
 #include "common/error.h"
+#include "common/html_report.h"
 #include "common/svg_plot.h"
 #include "ingest/read_recording.h"
 #include "twin/simulate.h"
@@ -211,6 +212,7 @@ void WriteCalibrationReport(const Calibration& c, const std::filesystem::path& d
   md << "Provenance: bearingtwin " << c.provenance.version << ", commit " << c.provenance.git_commit
      << ", `" << c.provenance.command_line << "`.\n";
   WriteFileAtomic(dir / "report.md", md.str());
+  WriteHtmlReport(dir / "report.md", c.provenance);
 }
 
 void WriteGenerateReport(const Calibration& c, const TrendComparison& cmp, const Provenance& prov,

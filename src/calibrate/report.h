@@ -10,7 +10,8 @@
 namespace bt::calibrate {
 
 /// report.md plus trends.svg, indicator_law.svg, defect.svg and snapshots.svg (measured and
-/// twin waveforms early and late in the life; the measured ones are re-read from the run).
+/// twin waveforms early and late in the life; the measured ones are re-read from the run), and
+/// report.html, the same as one self-contained page (common/html_report.h).
 void WriteCalibrationReport(const Calibration& c, const std::filesystem::path& dir);
 
 /// generate_report.json and generate_report.md (+ SVGs) comparing twin and measured trends.

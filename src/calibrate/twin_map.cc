@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "calibrate/internal/pchip.h"
 #include "common/error.h"
 #include "ingest/catalog.h"
 #include "twin/simulate.h"
@@ -30,28 +31,8 @@ LogFeatures Lerp(const LogFeatures& a, const LogFeatures& b, double u) {
           l(a.log_snr, b.log_snr)};
 }
 
-// Monotone cubic (PCHIP, Fritsch–Carlson) slopes of y over a uniform grid: no overshoot
-// between points, so a monotone map stays monotone, and far less interpolation bias than
-// straight lines on the steep part of the map. NaN values make the column fall back to lines.
-std::vector<double> PchipSlopes(const std::vector<double>& y) {
-  const std::size_t n = y.size();
-  std::vector<double> m(n, 0.0);
-  for (double v : y) if (!std::isfinite(v)) return std::vector<double>(n, kNaN);
-  if (n < 2) return m;
-  std::vector<double> d(n - 1);
-  for (std::size_t k = 0; k + 1 < n; ++k) d[k] = y[k + 1] - y[k];
-  m[0] = d[0];
-  m[n - 1] = d[n - 2];
-  for (std::size_t k = 1; k + 1 < n; ++k)
-    m[k] = (d[k - 1] * d[k] <= 0) ? 0.0 : 2.0 / (1.0 / d[k - 1] + 1.0 / d[k]);
-  return m;
-}
-
-double Hermite(double y0, double y1, double m0, double m1, double u) {
-  if (!std::isfinite(m0) || !std::isfinite(m1)) return y0 + u * (y1 - y0);
-  const double u2 = u * u, u3 = u2 * u;
-  return (2 * u3 - 3 * u2 + 1) * y0 + (u3 - 2 * u2 + u) * m0 + (-2 * u3 + 3 * u2) * y1 + (u3 - u2) * m1;
-}
+using internal::Hermite;
+using internal::PchipSlopes;
 
 double Median(std::vector<double> v) {
   v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
@@ -104,10 +85,14 @@ void InversionWeights::Validate() const {
     throw ConfigError("InversionWeights: at least one weight must be > 0");
 }
 
+std::string ParameterSetId(const std::string& bearing_id) {
+  return bearing_id == "6203" || bearing_id == "uer204" ? bearing_id : "6205";
+}
+
 twin::TwinParameters TwinParametersForRun(const RunSource& run, std::vector<std::string>* notes) {
   twin::TwinParameters p;
   const std::string& id = run.bearing.id;
-  if (id == "6205" || id == "6203" || id == "uer204") {
+  if (id == ParameterSetId(id)) {
     p = twin::DefaultTwinParameters(id);
   } else {
     p = twin::DefaultTwinParameters("6205");

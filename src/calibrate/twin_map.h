@@ -63,6 +63,9 @@ struct TwinMap {
   std::vector<std::string> notes;
 };
 
+/// The twin parameter set used for a bearing: its own ("6205", "6203", "uer204"), else "6205".
+std::string ParameterSetId(const std::string& bearing_id);
+
 /// Twin parameters for a run: the catalog bearing's parameter set (6205, 6203, uer204), or
 /// for any other bearing the default structure with the run's geometry (K_b from Harris);
 /// speed and load from the run; the failed element's defect location. No noise.

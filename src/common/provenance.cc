@@ -137,4 +137,10 @@ std::string JoinCommandLine(int argc, const char* const* argv) {
   return line;
 }
 
+std::string JoinArgs(const std::vector<std::string>& args) {
+  std::vector<const char*> argv;
+  for (const auto& a : args) argv.push_back(a.c_str());
+  return JoinCommandLine(static_cast<int>(argv.size()), argv.data());
+}
+
 }  // namespace bt

@@ -36,5 +36,7 @@ struct Provenance {
 
 /// Joins argv into one shell-readable line (arguments with spaces are quoted).
 std::string JoinCommandLine(int argc, const char* const* argv);
+/// The same for a list of arguments.
+std::string JoinArgs(const std::vector<std::string>& args);
 
 }  // namespace bt

@@ -23,7 +23,18 @@ std::string Tick(double v) {
   return buf;
 }
 
-std::string Escape(const std::string& s) {
+// "Nice" tick spacing: 1, 2 or 5 times a power of ten.
+double NiceStep(double range, int target) {
+  double raw = range / std::max(target, 1);
+  double p = std::pow(10.0, std::floor(std::log10(raw)));
+  for (double m : {1.0, 2.0, 5.0, 10.0})
+    if (m * p >= raw) return m * p;
+  return 10 * p;
+}
+
+}  // namespace
+
+std::string EscapeXml(const std::string& s) {
   std::string o;
   for (char c : s) {
     switch (c) {
@@ -36,17 +47,6 @@ std::string Escape(const std::string& s) {
   }
   return o;
 }
-
-// "Nice" tick spacing: 1, 2 or 5 times a power of ten.
-double NiceStep(double range, int target) {
-  double raw = range / std::max(target, 1);
-  double p = std::pow(10.0, std::floor(std::log10(raw)));
-  for (double m : {1.0, 2.0, 5.0, 10.0})
-    if (m * p >= raw) return m * p;
-  return 10 * p;
-}
-
-}  // namespace
 
 std::string RenderSvgPlot(const std::vector<PlotSeries>& series, const std::vector<PlotBand>& bands,
                           const PlotOptions& o) {
@@ -79,7 +79,7 @@ std::string RenderSvgPlot(const std::vector<PlotSeries>& series, const std::vect
       << o.height_px << "\" font-family=\"sans-serif\" font-size=\"11\">\n";
   svg << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   svg << "<text x=\"" << o.width_px / 2 << "\" y=\"18\" text-anchor=\"middle\" font-size=\"13\">"
-      << Escape(o.title) << "</text>\n";
+      << EscapeXml(o.title) << "</text>\n";
   // Axes and ticks.
   svg << "<rect x=\"" << left << "\" y=\"" << top << "\" width=\"" << pw << "\" height=\"" << ph
       << "\" fill=\"none\" stroke=\"#333\"/>\n";
@@ -97,9 +97,9 @@ std::string RenderSvgPlot(const std::vector<PlotSeries>& series, const std::vect
         << "\" text-anchor=\"end\">" << Tick(o.log_y ? std::pow(10.0, y) : y) << "</text>\n";
   }
   svg << "<text x=\"" << left + pw / 2 << "\" y=\"" << o.height_px - 8 << "\" text-anchor=\"middle\">"
-      << Escape(o.x_label) << "</text>\n";
+      << EscapeXml(o.x_label) << "</text>\n";
   svg << "<text transform=\"translate(14," << top + ph / 2 << ") rotate(-90)\" text-anchor=\"middle\">"
-      << Escape(o.y_label) << "</text>\n";
+      << EscapeXml(o.y_label) << "</text>\n";
   for (const auto& b : bands) {
     std::ostringstream pts;
     for (std::size_t i = 0; i < b.x.size(); ++i)
@@ -118,7 +118,7 @@ std::string RenderSvgPlot(const std::vector<PlotSeries>& series, const std::vect
         << top + ph << "\" stroke=\"#d62728\" stroke-dasharray=\"4,3\"/>\n";
     if (v < o.vertical_line_labels.size())
       svg << "<text x=\"" << Num(px(x) + 3) << "\" y=\"" << top + 12 << "\" fill=\"#d62728\">"
-          << Escape(o.vertical_line_labels[v]) << "</text>\n";
+          << EscapeXml(o.vertical_line_labels[v]) << "</text>\n";
   }
   int legend = 0;
   for (const auto& s : series) {
@@ -148,7 +148,7 @@ std::string RenderSvgPlot(const std::vector<PlotSeries>& series, const std::vect
       const double ly = top + 14 + 14 * legend++;
       svg << "<rect x=\"" << left + pw - 150 << "\" y=\"" << ly - 8 << "\" width=\"10\" height=\"3\" fill=\""
           << s.color << "\"/><text x=\"" << left + pw - 135 << "\" y=\"" << ly - 3 << "\">"
-          << Escape(s.label) << "</text>\n";
+          << EscapeXml(s.label) << "</text>\n";
     }
   }
   svg << "</svg>\n";

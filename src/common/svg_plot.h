@@ -33,6 +33,9 @@ struct PlotOptions {
   std::vector<std::string> vertical_line_labels;
 };
 
+/// `s` with < > & " replaced by their entities, for SVG and HTML text and attributes.
+std::string EscapeXml(const std::string& s);
+
 /// Renders an SVG document. Non-finite points are skipped (they break the line).
 std::string RenderSvgPlot(const std::vector<PlotSeries>& series, const std::vector<PlotBand>& bands,
                           const PlotOptions& options);

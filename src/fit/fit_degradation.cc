@@ -407,7 +407,17 @@ void FitOptions::Validate() const {
     if (!std::isfinite(g.rate_per_s)) fail("initial_guess.rate_per_s", g.rate_per_s, "finite");
     if (!std::isfinite(g.offset)) fail("initial_guess.offset", g.offset, "finite");
   }
+  if (std::isnan(min_r_squared) || min_r_squared > 1.0) {
+    fail("min_r_squared", min_r_squared, "<= 1 (or -infinity for no floor)");
+  }
   if (value_unit.empty()) throw ConfigError("FitOptions::value_unit = \"\"; must be non-empty (\"1\" if dimensionless)");
+}
+
+FitOptions GrowthLawOptions() {
+  FitOptions o;
+  o.require_positive_rate = true;
+  o.min_r_squared = kMinDegradationRSquared;
+  return o;
 }
 
 const ParameterEstimate* DegradationFit::FindParameter(std::string_view name) const {
@@ -567,7 +577,19 @@ DegradationFit FitDegradation(const std::vector<double>& t_s, const std::vector<
   const bool finite = std::isfinite(fit.amplitude) && std::isfinite(fit.rate_per_s) &&
                       std::isfinite(fit.offset);
   fit.usable = stage.best.usable && finite && have_cov && noise_ok;
-  if (stage.best.usable && !fit.usable) {
+  if (fit.usable && options.require_positive_rate && !(fit.rate_per_s > 0.0)) {
+    std::ostringstream os;
+    os << "the rate " << fit.rate_per_s << " 1/s is not positive: the trend does not grow, so it "
+       << "is no degradation law";
+    fit.usable = false;
+    fit.message = os.str();
+  } else if (fit.usable && !(fit.r_squared >= options.min_r_squared)) {
+    std::ostringstream os;
+    os << "R^2 = " << fit.r_squared << " is below the floor " << options.min_r_squared
+       << ": the law explains too little of the trend (docs/fit.md section 7)";
+    fit.usable = false;
+    fit.message = os.str();
+  } else if (stage.best.usable && !fit.usable) {
     if (!finite) {
       fit.message = "parameters overflow when mapped back to t = 0 (shift t_s towards 0)";
     } else if (!have_cov) {

@@ -3,6 +3,7 @@
 // Equations, identifiability, covariance and loss choices: docs/fit.md.
 #pragma once
 
+#include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -67,8 +68,24 @@ struct FitOptions {
 
   std::string value_unit = "1";  ///< Unit of y, copied into ParameterEstimate::unit.
 
+  /// Acceptance of the result as a *degradation* law (docs/fit.md §7). Off by default, because
+  /// the fitter also serves decaying curves; GrowthLawOptions() turns both on.
+  /// A rate <= 0 (the curve does not grow) makes the fit not usable.
+  bool require_positive_rate = false;
+  /// R² below this makes the fit not usable (the law explains too little of the trend).
+  /// -infinity = no floor.
+  double min_r_squared = -std::numeric_limits<double>::infinity();
+
   void Validate() const;  ///< Throws ConfigError naming the field, its value and the rule.
 };
+
+/// The R² floor of a degradation law (docs/fit.md §7): below it the residual scatter is more
+/// than 84 % (sqrt(1 − 0.3)) of the trend's own spread, and an extrapolation follows the noise.
+inline constexpr double kMinDegradationRSquared = 0.3;
+
+/// FitOptions for a degradation law: require_positive_rate and min_r_squared =
+/// kMinDegradationRSquared, everything else default. Calibrate and prognosis use it.
+FitOptions GrowthLawOptions();
 
 struct ParameterEstimate {
   enum class Kind {
@@ -120,7 +137,8 @@ struct DegradationFit {
   double final_cost = 0.0;
   RobustLoss loss = RobustLoss::kHuber;
   double loss_scale = 0.0;  ///< The loss parameter actually used, in units of s.
-  /// Converged, finite, and the covariance was computed. Callers must check it.
+  /// Converged, finite, the covariance was computed, and the acceptance rules of FitOptions
+  /// (positive rate, R² floor) hold. Callers must check it.
   bool usable = false;
 
   /// nullptr when there is no parameter `name`.

@@ -55,6 +55,14 @@ bool AllExceed(const std::vector<double>& hi, std::size_t first, std::size_t cou
   return true;
 }
 
+// True when at least `fraction` of hi[first..end] exceed `threshold` (degradation persists).
+bool Persists(const std::vector<double>& hi, std::size_t first, double threshold,
+              double fraction) {
+  std::size_t above = 0;
+  for (std::size_t j = first; j < hi.size(); ++j) above += hi[j] > threshold ? 1 : 0;
+  return static_cast<double>(above) >= fraction * static_cast<double>(hi.size() - first);
+}
+
 void SetStats(const RunningStats& stats, double m, FptResult* result) {
   result->healthy_mean = stats.mean();
   result->healthy_std = stats.std();
@@ -83,7 +91,11 @@ FptResult DetectAdaptive(const std::vector<double>& hi, const FptOptions& option
       }
       ++consecutive_alarms;
       ++run_length;  // l grows after every alarm, so that the next one is harder.
-      if (consecutive_alarms >= options.required_alarms) {
+      if (consecutive_alarms >= options.required_alarms &&
+          !Persists(hi, run_start, at_run_start.threshold, options.min_persistence_fraction)) {
+        ++result.transients;  // A blip: the indicator fell back; keep searching after it.
+        consecutive_alarms = 0;
+      } else if (consecutive_alarms >= options.required_alarms) {
         result.found = true;
         result.index = run_start;
         result.healthy_mean = at_run_start.healthy_mean;
@@ -112,6 +124,10 @@ FptResult DetectFixed(const std::vector<double>& hi, const FptOptions& options) 
     if (!(hi[i] > result.threshold)) continue;
     ++result.alarms;
     if (AllExceed(hi, i, k, result.threshold)) {
+      if (!Persists(hi, i, result.threshold, options.min_persistence_fraction)) {
+        ++result.transients;
+        continue;
+      }
       result.found = true;
       result.index = i;
       return result;
@@ -130,10 +146,22 @@ const char* FptRuleName(FptRule rule) {
   return "unknown";
 }
 
+FptOptions PersistentFptOptions() {
+  FptOptions o;
+  o.min_persistence_fraction = 0.5;
+  return o;
+}
+
 void FptOptions::Validate() const {
   if (!(std::isfinite(sigma_multiplier) && sigma_multiplier >= 0.0)) {
     std::ostringstream os;
     os << "FptOptions::sigma_multiplier = " << sigma_multiplier << "; must be finite and >= 0";
+    throw ConfigError(os.str());
+  }
+  if (!(min_persistence_fraction >= 0.0 && min_persistence_fraction <= 1.0)) {
+    std::ostringstream os;
+    os << "FptOptions::min_persistence_fraction = " << min_persistence_fraction
+       << "; must be in [0, 1]";
     throw ConfigError(os.str());
   }
   RequireAtLeast("min_healthy_points", min_healthy_points, 2);

@@ -41,8 +41,19 @@ struct FptOptions {
   /// k: consecutive exceeding points needed. >= 1.
   int consecutive_points = 3;
 
+  // Both rules.
+  /// Degradation does not heal: a candidate FPT c (confirmed by the rule above) is kept only if
+  /// at least this fraction of hi[c..end] exceeds its threshold; otherwise it was a transient
+  /// (a blip) and the search goes on after it. 0 = off (the published rules as they are);
+  /// PersistentFptOptions() sets 0.5. In [0, 1].
+  double min_persistence_fraction = 0.0;
+
   void Validate() const;  ///< Throws ConfigError naming the field, its value and the rule.
 };
+
+/// The default options with min_persistence_fraction = 0.5 (docs/fit.md §3): what calibrate and
+/// predict use.
+FptOptions PersistentFptOptions();
 
 struct FptResult {
   bool found = false;
@@ -51,6 +62,7 @@ struct FptResult {
   double healthy_std = 0.0;    ///< σ (sample standard deviation, n - 1) matching healthy_mean.
   double threshold = 0.0;      ///< μ + m·σ matching healthy_mean.
   int alarms = 0;              ///< Alarms raised in total, including the confirming run.
+  int transients = 0;          ///< Candidates rejected by min_persistence_fraction.
   std::string rule;            ///< FptRuleName(options.rule).
 };
 

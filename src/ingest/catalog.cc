@@ -200,6 +200,7 @@ RunSpec ResolveRun(const std::string& dataset, const std::string& run_id, const 
   spec.snapshot_interval_s = d.at("snapshot_interval_s").get<double>();
   spec.snapshot_length = d.at("snapshot_length").get<long>();
   spec.expected_snapshots = run.value("files", 0L);
+  spec.failure_threshold_g = d.value("failure_threshold_g", 0.0);
   if (run.contains("failed_element"))
     spec.failed_element = ParseFaultType(run.at("failed_element").get<std::string>());
   const json& cond = run.contains("condition") ? d.at("conditions").at(run.at("condition").get<std::string>())

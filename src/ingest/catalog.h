@@ -32,6 +32,8 @@ struct RunSpec {
   long expected_snapshots = 0;         ///< From the catalog (0 = unknown).
   double snapshot_interval_s = 0;      ///< 60 XJTU, 10 FEMTO, 600 IMS.
   long snapshot_length = 0;            ///< 32768 XJTU, 2560 FEMTO, 20480 IMS.
+  /// The dataset's own end-of-test rule, a vibration amplitude [g] (FEMTO: 20); 0 = none.
+  double failure_threshold_g = 0;
   std::vector<std::filesystem::path> searched;  ///< Every folder looked at, best first.
 };
 

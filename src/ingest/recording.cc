@@ -3,20 +3,18 @@
 #include <cmath>
 
 #include "common/error.h"
+#include "common/validate.h"
 
 namespace bt::ingest {
 
 void BearingGeometry::Validate() const {
-  auto bad = [&](const std::string& field, double v, const std::string& rule) {
-    throw ConfigError("BearingGeometry(" + id + ")::" + field + " = " + std::to_string(v) +
-                      "; must be " + rule);
-  };
-  if (!(ball_diameter_m > 0) || !std::isfinite(ball_diameter_m)) bad("ball_diameter_m", ball_diameter_m, "> 0");
+  const std::string owner = "BearingGeometry(" + id + ")";
+  if (!(ball_diameter_m > 0) || !std::isfinite(ball_diameter_m)) RejectOption(owner, "ball_diameter_m", ball_diameter_m, "> 0");
   if (!(pitch_diameter_m > ball_diameter_m) || !std::isfinite(pitch_diameter_m))
-    bad("pitch_diameter_m", pitch_diameter_m, "> ball_diameter_m");
-  if (num_balls < 3) bad("num_balls", num_balls, ">= 3");
+    RejectOption(owner, "pitch_diameter_m", pitch_diameter_m, "> ball_diameter_m");
+  if (num_balls < 3) RejectOption(owner, "num_balls", num_balls, ">= 3");
   if (!(contact_angle_rad >= 0 && contact_angle_rad < M_PI / 2))
-    bad("contact_angle_rad", contact_angle_rad, "in [0, pi/2)");
+    RejectOption(owner, "contact_angle_rad", contact_angle_rad, "in [0, pi/2)");
 }
 
 const char* FaultTypeName(FaultType f) {

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "common/error.h"
+#include "common/validate.h"
 #include "signal/internal/fftw.h"
 #include "signal/internal/spectrum_util.h"
 
@@ -14,12 +15,6 @@ namespace {
 
 using internal::ComplexBuffer;
 using internal::RealBuffer;
-
-std::string Num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
 
 // The positive-frequency bins [k_lo, k_hi] of the band and their weights: 1 in the middle,
 // raised-cosine edges of width edge_fraction·(band width) inside the band.
@@ -31,16 +26,16 @@ struct Band {
 Band MakeBand(std::size_t n, double fs_hz, double low_hz, double high_hz, double edge_fraction) {
   const double res = fs_hz / double(n);
   if (high_hz > 0.5 * fs_hz * (1 + 1e-12))
-    throw ConfigError("EnvelopeOptions::band_high_hz = " + Num(high_hz) + "; must be <= fs/2 = " +
-                      Num(0.5 * fs_hz));
+    throw ConfigError("EnvelopeOptions::band_high_hz = " + FormatValue(high_hz) + "; must be <= fs/2 = " +
+                      FormatValue(0.5 * fs_hz));
   Band b;
   // Bin 0 (DC) and the Nyquist bin carry no analytic-signal content; keep 1..ceil(N/2)−1.
   const double k_lo = std::max(1.0, std::ceil(low_hz / res - 1e-9));
   const double k_hi = std::min(double((n - 1) / 2), std::floor(high_hz / res + 1e-9));
   if (k_hi < k_lo)
-    throw ConfigError("EnvelopeOptions band [" + Num(low_hz) + ", " + Num(high_hz) +
+    throw ConfigError("EnvelopeOptions band [" + FormatValue(low_hz) + ", " + FormatValue(high_hz) +
                       "] Hz holds no frequency bin of a " + std::to_string(n) +
-                      "-sample record at " + Num(fs_hz) + " Hz (bin width " + Num(res) + " Hz)");
+                      "-sample record at " + FormatValue(fs_hz) + " Hz (bin width " + FormatValue(res) + " Hz)");
   b.k_lo = std::size_t(k_lo);
   b.k_hi = std::size_t(k_hi);
   const double taper_hz = edge_fraction * (high_hz - low_hz);
@@ -96,18 +91,15 @@ void ResolveBand(std::span<const double> x, double fs_hz, const EnvelopeOptions&
 }  // namespace
 
 void EnvelopeOptions::Validate() const {
-  auto bad = [](const std::string& field, double v, const std::string& rule) {
-    throw ConfigError("EnvelopeOptions::" + field + " = " + Num(v) + "; must be " + rule);
-  };
-  if (!std::isfinite(band_low_hz) || band_low_hz < 0) bad("band_low_hz", band_low_hz, "finite and >= 0");
+  if (!std::isfinite(band_low_hz) || band_low_hz < 0) RejectOption("EnvelopeOptions", "band_low_hz", band_low_hz, "finite and >= 0");
   if (!std::isfinite(band_high_hz) || band_high_hz < 0)
-    bad("band_high_hz", band_high_hz, "finite and >= 0");
+    RejectOption("EnvelopeOptions", "band_high_hz", band_high_hz, "finite and >= 0");
   const bool automatic = band_low_hz == 0 && band_high_hz == 0;
   if (!automatic && !(band_high_hz > band_low_hz))
-    bad("band_high_hz", band_high_hz, "> band_low_hz = " + Num(band_low_hz) + " (or both 0)");
-  if (!(edge_fraction >= 0 && edge_fraction <= 0.5)) bad("edge_fraction", edge_fraction, "in [0, 0.5]");
+    RejectOption("EnvelopeOptions", "band_high_hz", band_high_hz, "> band_low_hz = " + FormatValue(band_low_hz) + " (or both 0)");
+  if (!(edge_fraction >= 0 && edge_fraction <= 0.5)) RejectOption("EnvelopeOptions", "edge_fraction", edge_fraction, "in [0, 0.5]");
   if (!std::isfinite(max_frequency_hz) || max_frequency_hz < 0)
-    bad("max_frequency_hz", max_frequency_hz, "finite and >= 0");
+    RejectOption("EnvelopeOptions", "max_frequency_hz", max_frequency_hz, "finite and >= 0");
   kurtogram.Validate();
 }
 

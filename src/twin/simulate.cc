@@ -54,7 +54,9 @@ int ChooseDecimation(const TwinParameters& p, double fs_hz) {
                         s.shaft_stiffness_n_per_m / s.shaft_mass_kg,
                         s.pedestal_stiffness_n_per_m / s.pedestal_mass_kg});
   const double kb = EffectiveBallStiffness(p);
-  const double w = p.operating.radial_load_n + s.shaft_mass_kg * s.gravity_m_per_s2;
+  // The bearing load: the declared one, or (seed reading) at most the load plus shaft weight.
+  const double w = p.operating.radial_load_n +
+                   (p.operating.bearing_carries_load ? 0.0 : s.shaft_mass_kg * s.gravity_m_per_s2);
   const double q = std::max(5 * w / p.geometry.num_balls, 1.0);
   const double k_ball = 1.5 * std::cbrt(kb * kb * q);  // 1.5·K_b^(2/3)·Q^(1/3).
   const double mu = s.shaft_mass_kg * s.pedestal_mass_kg / (s.shaft_mass_kg + s.pedestal_mass_kg);
@@ -142,6 +144,8 @@ SimulationResult SimulateWithStats(const TwinParameters& params, const SimOption
     ch.name = name;
     ch.unit = "g";
     ch.samples.assign(s.values.begin() + n_discard, s.values.end());
+    if (params.sensor.gain != 1.0)
+      for (double& v : ch.samples) v *= params.sensor.gain;
     rec.channels.push_back(std::move(ch));
   }
   result.decimation = m;

@@ -76,7 +76,7 @@ void DefectParameters::Validate() const {
   BT_CHECK_FIELD(s, angle_rad, Finite(angle_rad), "finite");
   BT_CHECK_FIELD(s, ball_index, ball_index >= 0, ">= 0");
   const int prof = static_cast<int>(profile);
-  if (prof < 0 || prof > 1) Reject(s, "profile", prof, "smooth or rectangular");
+  if (prof < 0 || prof > 2) Reject(s, "profile", prof, "smooth, rectangular or extended");
   BT_CHECK_FIELD(s, ramp_fraction, ramp_fraction > 0 && ramp_fraction <= 0.5, "in (0, 0.5]");
 }
 
@@ -151,6 +151,7 @@ void SensorParameters::Validate() const {
                  "in [0.3, 0.48]");
   BT_CHECK_FIELD(s, max_omega_step, Positive(max_omega_step) && max_omega_step <= 2.5,
                  "in (0, 2.5] (RK4 is unstable beyond about 2.8)");
+  BT_CHECK_FIELD(s, gain, Positive(gain), "finite and > 0");
 }
 
 void TwinParameters::Validate() const {

@@ -42,10 +42,12 @@ struct ContactParameters {
 };
 
 enum class DefectLocation { kNone, kOuterRace, kInnerRace, kBall };
-/// kSmooth: raised-cosine entry and exit ramps over `ramp_fraction` of the span (default, so
-/// that adaptive integrators see a C¹ force). kRectangular: full depth at once; its edges are
-/// exposed as root functions.
-enum class DefectProfile { kSmooth, kRectangular };
+/// kSmooth (default): raised-cosine entry and exit ramps over `ramp_fraction` of the span (C¹
+/// force). kRectangular: full depth at once (the seed paper's profile); its edges are exposed as
+/// root functions. kExtended (race defects): Sawalhi & Randall 2008 Part II, the ball rolls
+/// down the entry edge (gradual de-stressing) and is re-stressed abruptly where it strikes the
+/// exit edge (docs/model.md "Extended defects"); a ball defect uses the smooth profile.
+enum class DefectProfile { kSmooth, kRectangular, kExtended };
 
 struct DefectParameters {
   DefectLocation location = DefectLocation::kNone;
@@ -57,7 +59,7 @@ struct DefectParameters {
   double angle_rad = 4.71238898038469;
   int ball_index = 0;        ///< Ball carrying a ball defect (0-based, < num_balls).
   DefectProfile profile = DefectProfile::kSmooth;
-  double ramp_fraction = 0.2;  ///< Entry and exit ramp length as a fraction of the span.
+  double ramp_fraction = 0.2;  ///< kSmooth: entry and exit ramp length, fraction of the span.
   void Validate() const;
 };
 
@@ -73,8 +75,13 @@ struct OperatingParameters {
   double speed_ramp_s = 0.5;               ///< T_ramp for kRamp.
   std::vector<double> speed_series_time_s; ///< Strictly increasing, for kTimeSeries.
   std::vector<double> speed_series_hz;     ///< >= 0, same length.
-  /// Downward radial load on the shaft [N] (towards 6 o'clock, with gravity).
+  /// Radial load [N], towards 6 o'clock. With `bearing_carries_load` it is the load the bearing
+  /// carries (the ball loads sum to it at static equilibrium, the shaft supports carry only the
+  /// shaft's weight; 0 = an unloaded bearing). Without, the seed's reading: a force on the
+  /// shaft, shared by K_s and the bearing (docs/model.md "Load path").
   double radial_load_n = 900.0;
+  /// Off by default until the update tests are re-baselined (docs/model.md "Load path").
+  bool bearing_carries_load = false;
   double load_ramp_s = 0.0;                ///< 0 = applied from t = 0; else linear ramp.
   void Validate() const;
 };
@@ -115,6 +122,9 @@ struct SensorParameters {
   /// The internal rate is the smallest multiple M·fs (M >= 2) with ω_max·h <= this, where
   /// ω_max is the fastest linear mode (usually the resonator).
   double max_omega_step = 1.0;
+  /// Sensitivity correction: each channel is gain × (acceleration + noise). 1 = the twin's g is
+  /// the sensor's g; structure identification (src/identify) may set it by a level match.
+  double gain = 1.0;
   void Validate() const;
 };
 

@@ -25,7 +25,8 @@ const EnumNames<DefectLocation> kLocations = {{DefectLocation::kNone, "none"},
                                               {DefectLocation::kInnerRace, "inner"},
                                               {DefectLocation::kBall, "ball"}};
 const EnumNames<DefectProfile> kProfiles = {{DefectProfile::kSmooth, "smooth"},
-                                            {DefectProfile::kRectangular, "rectangular"}};
+                                            {DefectProfile::kRectangular, "rectangular"},
+                                            {DefectProfile::kExtended, "extended"}};
 const EnumNames<SpeedProfile> kSpeedProfiles = {{SpeedProfile::kConstant, "constant"},
                                                 {SpeedProfile::kRamp, "ramp"},
                                                 {SpeedProfile::kTimeSeries, "time_series"}};
@@ -136,6 +137,7 @@ void to_json(json& j, const TwinParameters& p) {
         {"speed_series_time_s", o.speed_series_time_s},
         {"speed_series_hz", o.speed_series_hz},
         {"radial_load_n", o.radial_load_n},
+        {"bearing_carries_load", o.bearing_carries_load},
         {"load_ramp_s", o.load_ramp_s}}},
       {"effects",
        {{"slip_std_fraction", e.slip_std_fraction},
@@ -155,7 +157,8 @@ void to_json(json& j, const TwinParameters& p) {
        {{"horizontal_dof", Name(kDofs, se.horizontal_dof)},
         {"vertical_dof", Name(kDofs, se.vertical_dof)},
         {"anti_alias_cutoff_fraction", se.anti_alias_cutoff_fraction},
-        {"max_omega_step", se.max_omega_step}}},
+        {"max_omega_step", se.max_omega_step},
+        {"gain", se.gain}}},
   };
 }
 
@@ -217,9 +220,13 @@ void from_json(const json& j, TwinParameters& out) {
     Read(d, "ramp_fraction", &p.defect.ramp_fraction);
 
     const json& o = j.at("operating");
-    RequireExactKeys(o, {"shaft_speed_hz", "speed_profile", "speed_ramp_s",
-                         "speed_series_time_s", "speed_series_hz", "radial_load_n",
-                         "load_ramp_s"}, "$.operating");
+    // "bearing_carries_load" may be absent (files written before issue 11: false).
+    std::vector<std::string> operating_keys = {"shaft_speed_hz", "speed_profile", "speed_ramp_s",
+                                               "speed_series_time_s", "speed_series_hz",
+                                               "radial_load_n", "load_ramp_s"};
+    if (o.is_object() && o.contains("bearing_carries_load"))
+      operating_keys.push_back("bearing_carries_load");
+    RequireExactKeys(o, operating_keys, "$.operating");
     Read(o, "shaft_speed_hz", &p.operating.shaft_speed_hz);
     p.operating.speed_profile =
         Parse(kSpeedProfiles, o.at("speed_profile"), "$.operating.speed_profile");
@@ -228,6 +235,8 @@ void from_json(const json& j, TwinParameters& out) {
     Read(o, "speed_series_hz", &p.operating.speed_series_hz);
     Read(o, "radial_load_n", &p.operating.radial_load_n);
     Read(o, "load_ramp_s", &p.operating.load_ramp_s);
+    if (o.contains("bearing_carries_load"))
+      Read(o, "bearing_carries_load", &p.operating.bearing_carries_load);
 
     const json& e = j.at("effects");
     RequireExactKeys(e, {"slip_std_fraction", "unbalance_kg_m", "misalignment_force_n",
@@ -252,7 +261,12 @@ void from_json(const json& j, TwinParameters& out) {
     Read(n, "bandlimited_psd_g2_per_hz", &p.noise.bandlimited_psd_g2_per_hz);
     Read(n, "bandwidth_hz", &p.noise.bandwidth_hz);
 
-    const json& se = j.at("sensor");
+    // "gain" came later: files written before it (gain 1) stay readable.
+    json se = j.at("sensor");
+    if (se.is_object() && se.contains("gain")) {
+      Read(se, "gain", &p.sensor.gain);
+      se.erase("gain");
+    }
     RequireExactKeys(se, {"horizontal_dof", "vertical_dof", "anti_alias_cutoff_fraction",
                           "max_omega_step"}, "$.sensor");
     p.sensor.horizontal_dof = Parse(kDofs, se.at("horizontal_dof"), "$.sensor.horizontal_dof");

@@ -2,10 +2,9 @@
 
 #include <cstdio>
 
-#include "common/atomic_file.h"
 #include "common/error.h"
 #include "ingest/read_recording.h"
-#include "update/report.h"
+#include "update/job.h"
 
 namespace bt::update {
 namespace {
@@ -73,16 +72,15 @@ calibrate::CalibrateJob::AfterCalibration CloseLoopStage(const CloseLoopOptions&
     uo.twin_channel = c.map.twin_channel;  // The twin axis the calibration compared.
     const UpdateProblem problem = CloseLoopProblem(c);
     progress.Report("close-loop: update on " + problem.holdout_description);
-    const UpdateResult result = RunUpdate(problem, uo, progress);
-    std::printf("close-loop (update on the calibrated twin):\n%s", MarkdownTable(result).c_str());
     Provenance prov = c.provenance;
     prov.seed = uo.seed;
     std::filesystem::path json = options.json_out;
     if (json.empty()) json = out.parent_path() / (out.stem().string() + ".update.json");
-    const std::string text = ToJson(result, prov).dump(2) + "\n";
-    return [json, text, result, dir = options.report_dir]() {
-      WriteFileAtomic(json, text);
-      if (!dir.empty()) WriteReportDir(result, dir);
+    const UpdateStage stage =
+        RunUpdateStage(problem, uo, prov, json, options.report_dir,
+                       "close-loop (update on the calibrated twin):\n", progress);
+    return [json, write = stage.write, dir = options.report_dir]() {
+      write();
       std::printf("  wrote %s%s\n", json.string().c_str(),
                   dir.empty() ? "" : (" and " + (dir / "report.md").string()).c_str());
     };

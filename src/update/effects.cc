@@ -74,11 +74,15 @@ EffectSpec GetEffectSpec(EffectKind kind, double fs_hz) {
   switch (kind) {
     case EffectKind::kSpeedError:
       s.signature = "all shaft-locked lines (shaft orders and fault lines) scale together";
+      s.explains = {TermGroup::kFaultFrequency, TermGroup::kShaftFrequency};
       s.params = {{"speed_ratio", "1", 0.95, 1.05}};
+      s.search = SearchRange::kAroundEstimate;  // The shaft orders pin the ratio.
+      s.search_half_width = 0.003;
       break;
     case EffectKind::kSlip:
       s.signature = "fault harmonics smeared: their floor rises and the higher harmonics fade; "
                     "shaft lines stay put";
+      s.explains = {TermGroup::kFaultLevel, TermGroup::kFaultFloor};
       s.params = {{"slip_std_fraction", "1", 0.0, 0.05}};
       break;
     case EffectKind::kContactAngle:
@@ -86,27 +90,42 @@ EffectSpec GetEffectSpec(EffectKind kind, double fs_hz) {
                     "stays); shaft lines stay put";
       // Shift >= 0: for the zero-angle catalog bearings cos is even, so −φ and +φ are the same
       // twin and a symmetric range would make every interval hold 0.
+      s.explains = {TermGroup::kFaultFrequency};
       s.params = {{"contact_angle_shift_rad", "rad", 0.0, 0.35}};
+      s.search = SearchRange::kAroundEstimate;  // Inverted from the fault order.
+      s.search_half_width = 0.06;
       break;
     case EffectKind::kLoadModulation:
       s.signature = "sidebands at ±f_r around the fault harmonics (±FTF around ball lines)";
+      s.explains = {TermGroup::kSideband};
       s.params = {{"load_modulation_index", "1", 0.0, 0.9}};
       break;
     case EffectKind::kUnbalance:
       s.signature = "a 1× shaft line (rotating force m·e·Ω²)";
+      s.explains = {TermGroup::kShaftLevel, TermGroup::kShaftFrequency};
       s.params = {{"unbalance_kg_m", "kg*m", 0.0, 0.05}};
+      s.search = SearchRange::kProbeScaled;
+      s.probe_shaft_order = 0;
       break;
     case EffectKind::kMisalignment:
       s.signature = "a 2× shaft line";
+      s.explains = {TermGroup::kShaftLevel, TermGroup::kShaftFrequency};
       s.params = {{"misalignment_force_n", "N", 0.0, 5000.0}};
+      s.search = SearchRange::kProbeScaled;
+      s.probe_shaft_order = 1;
       break;
     case EffectKind::kResonance:
       s.signature = "the band energies and the spectral centroid move (the envelope band's centre)";
+      s.explains = {TermGroup::kBandEnergy, TermGroup::kResonance};
       s.params = {{"resonator_frequency_hz", "Hz", 300.0, 0.45 * fs_hz}};
+      // The smoothed-spectrum peak is coarse (100 Hz cells, and the twin's transfer shapes
+      // it): bracket it together with the current resonator frequency.
+      s.search = SearchRange::kWithCurrent;
       break;
     case EffectKind::kLineFrequency:
       s.signature = "fixed lines at 50 or 60 Hz and harmonics that do not follow speed";
-      s.params = {{"line_frequency_hz", "Hz", 45.0, 65.0},
+      s.explains = {TermGroup::kElectricalLine};
+      s.params = {{"line_frequency_hz", "Hz", 45.0, 65.0, /*strength=*/false},
                   {"line_amplitude_1_g", "g", 0.0, 10.0},
                   {"line_amplitude_2_g", "g", 0.0, 10.0},
                   {"line_amplitude_3_g", "g", 0.0, 10.0}};
@@ -114,11 +133,45 @@ EffectSpec GetEffectSpec(EffectKind kind, double fs_hz) {
       break;
     case EffectKind::kSpeedFluctuation:
       s.signature = "line width (floor around each harmonic) grows with harmonic order";
+      s.explains = {TermGroup::kFaultFloor, TermGroup::kShaftLevel};
       s.params = {{"speed_fluctuation_fraction", "1", 0.0, 0.03},
-                  {"speed_fluctuation_hz", "Hz", 0.2, 10.0}};
+                  {"speed_fluctuation_hz", "Hz", 0.2, 10.0, /*strength=*/false}};
       break;
   }
   return s;
+}
+
+void SearchBracket(const EffectSpec& spec, double x0, double now, double* lo, double* hi) {
+  *lo = spec.params[0].lower;
+  *hi = spec.params[0].upper;
+  switch (spec.search) {
+    case SearchRange::kWhole: break;
+    case SearchRange::kAroundEstimate:
+      *lo = std::max(*lo, x0 - spec.search_half_width);
+      *hi = std::min(*hi, x0 + spec.search_half_width);
+      break;
+    case SearchRange::kWithCurrent:
+      *lo = std::max(*lo, 0.6 * std::min(x0, now));
+      *hi = std::min(*hi, 1.6 * std::max(x0, std::min(now, *hi)));
+      break;
+    case SearchRange::kProbeScaled:
+      *lo = 0.2 * x0;
+      *hi = std::min(*hi, 3.0 * x0);
+      break;
+  }
+}
+
+double ClosedFormHalfWidth(const EffectSpec& spec, std::size_t i, const std::vector<double>& v,
+                           const Signature& measured) {
+  if (spec.kind != EffectKind::kLineFrequency) return 0.0;
+  // Additive lines: the measured line is known to within its noise floor, its frequency to
+  // half a bin.
+  if (i == 0) return 0.5 / std::max(measured.duration_s, 1e-9);
+  double half = 0;
+  for (const Line& l : measured.line) {
+    if (std::abs(l.expected_hz - v[0] * static_cast<double>(i)) < 2.0) half = 2 * l.floor;
+  }
+  return half;
 }
 
 void ApplyEffect(EffectKind kind, const std::vector<double>& v, twin::TwinParameters* p) {

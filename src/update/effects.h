@@ -4,6 +4,7 @@
 // bounds and units, the residual signature it explains, and a data-driven initial estimate.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,21 @@ struct ParameterSpec {
   std::string unit;   ///< "1", "kg*m", "N", "Hz", "rad", "g".
   double lower = 0.0;
   double upper = 0.0;
+  /// False for a parameter that only shapes the effect (the line frequency, the fluctuation
+  /// rate): the significance check asks a strength parameter to exclude its null.
+  bool strength = true;
+};
+
+/// How the ranking brackets the search of an effect's first parameter (docs/update.md §2).
+enum class SearchRange {
+  kWhole,           ///< The whole [lower, upper].
+  kAroundEstimate,  ///< The initial estimate ± search_half_width.
+  /// A coarse estimate bracketed together with the current value:
+  /// [0.6·min(x0, now), 1.6·max(x0, min(now, upper))].
+  kWithCurrent,
+  /// Linear in a force: a probe simulation at the initial estimate is scaled to the measured
+  /// excess of shaft order probe_shaft_order (0 = 1×), then [0.2, 3]× the scaled value.
+  kProbeScaled,
 };
 
 struct EffectSpec {
@@ -43,10 +59,25 @@ struct EffectSpec {
   std::vector<ParameterSpec> params;  ///< Bounds for a twin at fs_hz (resonance, lines).
   /// Parameters that are set from the data in closed form and not refitted (line amplitudes).
   bool closed_form = false;
+  /// The residual groups the effect's signature lives in: an accepted effect must take most
+  /// of its gain there, not from terms that no effect of the library stands for (§3.6).
+  std::vector<TermGroup> explains;
+  SearchRange search = SearchRange::kWhole;
+  double search_half_width = 0.0;     ///< kAroundEstimate.
+  std::size_t probe_shaft_order = 0;  ///< kProbeScaled: index into Signature::shaft.
 };
 
 /// The spec of an effect for records sampled at fs_hz.
 EffectSpec GetEffectSpec(EffectKind kind, double fs_hz);
+
+/// The ranking's bracket [*lo, *hi] for the first parameter, from its initial estimate x0 (for
+/// kProbeScaled, the probe-scaled estimate) and the value `now` the twin has (CurrentValues).
+void SearchBracket(const EffectSpec& spec, double x0, double now, double* lo, double* hi);
+
+/// Half width of the 95% interval of parameter i of a closed-form effect with values v, from
+/// the measured signature (a line frequency is known to 0.5/T, an amplitude to 2× its floor).
+double ClosedFormHalfWidth(const EffectSpec& spec, std::size_t i, const std::vector<double>& v,
+                           const Signature& measured);
 
 /// Writes the effect's parameter values into `p` (values in the spec's order and units).
 void ApplyEffect(EffectKind kind, const std::vector<double>& values, twin::TwinParameters* p);

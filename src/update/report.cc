@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "common/atomic_file.h"
+#include "common/html_report.h"
 #include "common/svg_plot.h"
 
 namespace bt::update {
@@ -89,10 +90,15 @@ nlohmann::json ToJson(const UpdateResult& r, const Provenance& p) {
                      {"fault_frequency_error_before_pct", Num(c.error_before_pct)},
                      {"fault_frequency_error_after_pct", Num(c.error_after_pct)},
                      {"combined_before", Num(c.combined_before)},
-                     {"combined_after", Num(c.combined_after)}});
+                     {"combined_after", Num(c.combined_after)},
+                     {"shaft_speed_rpm", Num(60.0 * c.shaft_speed_hz)},
+                     {"radial_load_n", Num(c.radial_load_n)},
+                     {"condition_source", c.condition_source}});
   }
   nlohmann::json added = nlohmann::json::array();
   for (EffectKind e : r.added) added.push_back(EffectName(e));
+  nlohmann::json unexplained = nlohmann::json::array();
+  for (TermGroup g : r.unexplained) unexplained.push_back(TermGroupName(g));
   return {{"schema_version", 1},
           {"provenance", prov},
           {"holdout", r.holdout_description},
@@ -101,7 +107,8 @@ nlohmann::json ToJson(const UpdateResult& r, const Provenance& p) {
           {"final", {{"fit", ToJson(r.final_fit)}, {"holdout", ToJson(r.final_holdout)}}},
           {"added", added},
           {"records", cases},
-          {"verdict", r.verdict},
+          {"verdict", r.verdict.message},
+          {"unexplained", unexplained},
           {"simulations", r.simulations},
           {"notes", r.notes}};
 }
@@ -128,15 +135,17 @@ std::string MarkdownTable(const UpdateResult& r) {
        << " → " << F(s.holdout_after.fault_frequency_error_pct) << " | "
        << F(s.holdout_before.combined) << " → " << F(s.holdout_after.combined) << " |\n";
   }
-  os << "\n| record | role | measured line Hz | twin before Hz | twin after Hz | error before % | "
-        "error after % |\n|---|---|---|---|---|---|---|\n";
+  os << "\n| record | role | condition | measured line Hz | twin before Hz | twin after Hz | "
+        "error before % | error after % |\n|---|---|---|---|---|---|---|---|\n";
   for (const CaseError& c : r.cases) {
     os << "| " << c.label << " | " << (c.held_out ? "held out" : "fit") << " | "
-       << F(c.measured_fault_hz) << " | " << F(c.twin_before_hz) << " | " << F(c.twin_after_hz)
+       << F(60.0 * c.shaft_speed_hz, "%.1f") << " rpm, " << F(c.radial_load_n, "%.0f") << " N ("
+       << c.condition_source << ") | " << F(c.measured_fault_hz) << " | " << F(c.twin_before_hz)
+       << " | " << F(c.twin_after_hz)
        << " | " << F(c.error_before_pct) << " | " << F(c.error_after_pct) << " |\n";
   }
   os << "\nHeld-out data: " << (r.holdout_description.empty() ? "none" : r.holdout_description)
-     << "\n\n**Verdict: " << r.verdict << "**\n";
+     << "\n\n**Verdict: " << r.verdict.message << "**\n";
   for (const std::string& n : r.notes) os << "\n- " << n;
   os << "\n";
   return os.str();
@@ -167,6 +176,7 @@ void WriteReportDir(const UpdateResult& r, const std::filesystem::path& dir) {
   WriteFileAtomic(dir / "report.md",
                   "# update report\n\n" + MarkdownTable(r) +
                       "\n![before](envelope_before.svg)\n\n![after](envelope_after.svg)\n");
+  WriteHtmlReport(dir / "report.md", Provenance{});  // Version and commit; the JSON has the rest.
 }
 
 }  // namespace bt::update

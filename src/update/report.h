@@ -24,8 +24,8 @@ nlohmann::json ToJson(const UpdateResult& result, const Provenance& provenance);
 /// before and after on fit and held-out data, then the verdict.
 std::string MarkdownTable(const UpdateResult& result);
 
-/// Writes envelope_before.svg and envelope_after.svg (measured vs twin SES) and report.md into
-/// `dir` (atomically, creating it).
+/// Writes envelope_before.svg and envelope_after.svg (measured vs twin SES), report.md and
+/// report.html (common/html_report.h) into `dir` (atomically, creating it).
 void WriteReportDir(const UpdateResult& result, const std::filesystem::path& dir);
 
 }  // namespace bt::update

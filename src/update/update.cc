@@ -1,237 +1,26 @@
 #include "update/update.h"
 
-#include <nlopt.hpp>
-
 #include <algorithm>
 #include <cmath>
-#include <functional>
 #include <limits>
-#include <map>
-#include <numeric>
+#include <ostream>
 #include <sstream>
 
 #include "common/error.h"
 #include "twin/simulate.h"
+#include "update/internal/evaluator.h"
+#include "update/internal/search.h"
 
 namespace bt::update {
 namespace {
 
+using internal::Evaluator;
+using internal::Model;
+using internal::Prepared;
+
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // χ²₁ 95% quantile: the profile-likelihood interval is {θ : n·ln(RSS(θ)/RSS*) <= 3.84}.
 constexpr double kChi2_95 = 3.841458820694124;
-
-struct Model {
-  std::vector<EffectKind> effects;
-  std::vector<std::vector<double>> values;
-  int num_params() const {
-    int k = 0;
-    for (const auto& v : values) k += static_cast<int>(v.size());
-    return k;
-  }
-  Model With(EffectKind e, const std::vector<double>& v) const {
-    Model m = *this;
-    m.effects.push_back(e);
-    m.values.push_back(v);
-    return m;
-  }
-};
-
-Metrics ToMetrics(const Residual& r, int num_params) {
-  Metrics m;
-  m.fault_frequency_error_pct = r.fault_frequency_error_pct;
-  m.combined = r.combined();
-  auto groups_rms = [&](std::initializer_list<TermGroup> gs) {
-    double s = 0;
-    int n = 0;
-    for (const Term& t : r.terms) {
-      if (std::find(gs.begin(), gs.end(), t.group) == gs.end()) continue;
-      s += t.value * t.value;
-      ++n;
-    }
-    return n > 0 ? std::sqrt(s / n) : kNaN;
-  };
-  m.envelope = groups_rms({TermGroup::kFaultFrequency, TermGroup::kFaultLevel,
-                           TermGroup::kFaultFloor, TermGroup::kSideband});
-  m.raw_lines = groups_rms({TermGroup::kShaftFrequency, TermGroup::kShaftLevel,
-                            TermGroup::kElectricalLine});
-  m.spectral_distance = groups_rms({TermGroup::kBandEnergy});
-  m.resonance = groups_rms({TermGroup::kResonance});
-  m.rms_error_pct = r.rms_error_pct;
-  m.kurtosis_error_pct = r.kurtosis_error_pct;
-  m.crest_error_pct = r.crest_error_pct;
-  m.num_terms = static_cast<int>(r.terms.size());
-  const double n = std::max(1.0, static_cast<double>(r.terms.size()));
-  m.aic = n * std::log(std::max(r.rss(), 1e-12) / n) + 2.0 * num_params;
-  return m;
-}
-
-std::vector<double> Difference(const Residual& a, const Residual& b) {
-  std::vector<double> d(a.terms.size());
-  for (std::size_t i = 0; i < d.size(); ++i) d[i] = a.terms[i].value - b.terms[i].value;
-  return d;
-}
-
-double Cosine(const std::vector<double>& a, const std::vector<double>& b) {
-  double ab = 0, aa = 0, bb = 0;
-  for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i) {
-    ab += a[i] * b[i];
-    aa += a[i] * a[i];
-    bb += b[i] * b[i];
-  }
-  return aa > 0 && bb > 0 ? ab / std::sqrt(aa * bb) : 0.0;
-}
-
-// The measured side of a case: its signature in its own kurtogram band.
-struct Prepared {
-  const Case* c = nullptr;
-  Signature measured;
-};
-
-class Evaluator {
- public:
-  Evaluator(const UpdateOptions& o, long* sims) : o_(o), sims_(sims) {}
-
-  Prepared Prepare(const Case& c) const {
-    Prepared p;
-    p.c = &c;
-    SignatureContext ctx;
-    ctx.shaft_speed_hz = c.declared.operating.shaft_speed_hz;
-    ctx.family = c.family;
-    TwinFamilyLines(c.declared, c.family, &ctx.fault_fundamental_hz, &ctx.sideband_spacing_hz);
-    ChooseBand(c.samples, c.fs_hz, ctx.fault_fundamental_hz, o_.signature, &ctx.band_low_hz,
-               &ctx.band_high_hz);
-    ctx.line_candidates_hz = MakeLineCandidates(c.fs_hz, ctx, o_.signature);
-    p.measured = ComputeSignature(c.samples, c.fs_hz, ctx, o_.signature);
-    return p;
-  }
-
-  Signature TwinSignature(const Prepared& p, const Model& m) const {
-    return TwinSignature(p, m, o_.seed);
-  }
-  Signature TwinSignature(const Prepared& p, const Model& m, std::uint64_t seed) const {
-    const twin::TwinParameters params = ApplyEffects(p.c->declared, m.effects, m.values);
-    twin::SimOptions so;
-    so.duration_s = o_.twin_duration_s;
-    so.discard_s = o_.twin_discard_s;
-    so.fs_hz = p.c->fs_hz;
-    so.seed = seed;
-    const ingest::Recording rec = twin::Simulate(params, so);
-    ++*sims_;
-    SignatureContext ctx = p.measured.context;
-    ctx.shaft_speed_hz = params.operating.shaft_speed_hz;
-    TwinFamilyLines(params, p.c->family, &ctx.fault_fundamental_hz, &ctx.sideband_spacing_hz);
-    return ComputeSignature(rec.channels[rec.ChannelIndex(o_.twin_channel)].samples, p.c->fs_hz,
-                            ctx, o_.signature);
-  }
-
-  Residual Eval(const std::vector<Prepared>& ps, const Model& m) const {
-    return Eval(ps, m, o_.seed);
-  }
-  Residual Eval(const std::vector<Prepared>& ps, const Model& m, std::uint64_t seed,
-                int replicates = 0) const {
-    if (replicates <= 0) replicates = o_.twin_replicates;
-    std::vector<Residual> parts;
-    for (const Prepared& p : ps) {
-      std::vector<Residual> reps;
-      for (int r = 0; r < replicates; ++r) {
-        reps.push_back(ComputeResidual(p.measured, TwinSignature(p, m, ReplicateSeed(seed, r)),
-                                       o_.residual));
-      }
-      parts.push_back(AverageResiduals(reps));
-    }
-    return Concatenate(parts);
-  }
-
-  // Replicate r of a seed; replicate 0 is the seed itself.
-  static std::uint64_t ReplicateSeed(std::uint64_t seed, int r) {
-    return seed + static_cast<std::uint64_t>(r) * 0xD1B54A32D192ED03ULL;
-  }
-
- private:
-  const UpdateOptions& o_;
-  long* sims_;
-};
-
-// Golden-section search for the minimum of f on [lo, hi] with `evals` evaluations; also
-// evaluates `x0` (the data-driven estimate) and returns the best point seen.
-double GoldenSearch(const std::function<double(double)>& f, double lo, double hi, double x0,
-                    int evals, double* best_f) {
-  const double g = 0.5 * (std::sqrt(5.0) - 1);
-  double best_x = x0, fb = f(x0);
-  auto track = [&](double x) {
-    const double v = f(x);
-    if (v < fb) {
-      fb = v;
-      best_x = x;
-    }
-    return v;
-  };
-  double a = lo, b = hi;
-  double c = b - g * (b - a), d = a + g * (b - a);
-  double fc = track(c), fd = track(d);
-  for (int i = 2; i < evals; ++i) {
-    if (fc < fd) {
-      b = d;
-      d = c;
-      fd = fc;
-      c = b - g * (b - a);
-      fc = track(c);
-    } else {
-      a = c;
-      c = d;
-      fc = fd;
-      d = a + g * (b - a);
-      fd = track(d);
-    }
-  }
-  *best_f = fb;
-  return best_x;
-}
-
-// Bounded derivative-free minimisation in the box (NLopt BOBYQA on coordinates scaled to
-// [0, 1]); returns the best point seen, whatever NLopt's return code.
-std::vector<double> BoxSearch(const std::function<double(const std::vector<double>&)>& f,
-                              const std::vector<double>& lo, const std::vector<double>& hi,
-                              std::vector<double> x0, int evals, double* best_f) {
-  const std::size_t n = x0.size();
-  std::vector<double> best = x0;
-  double fb = std::numeric_limits<double>::infinity();
-  auto unscale = [&](const std::vector<double>& u) {
-    std::vector<double> x(n);
-    for (std::size_t i = 0; i < n; ++i) x[i] = lo[i] + std::clamp(u[i], 0.0, 1.0) * (hi[i] - lo[i]);
-    return x;
-  };
-  std::function<double(const std::vector<double>&)> obj = [&](const std::vector<double>& u) {
-    const std::vector<double> x = unscale(u);
-    const double v = f(x);
-    if (v < fb) {
-      fb = v;
-      best = x;
-    }
-    return v;
-  };
-  std::vector<double> u(n);
-  for (std::size_t i = 0; i < n; ++i) u[i] = (x0[i] - lo[i]) / (hi[i] - lo[i]);
-  try {
-    nlopt::opt opt(n >= 2 ? nlopt::LN_BOBYQA : nlopt::LN_COBYLA, static_cast<unsigned>(n));
-    opt.set_lower_bounds(std::vector<double>(n, 0.0));
-    opt.set_upper_bounds(std::vector<double>(n, 1.0));
-    opt.set_maxeval(evals);
-    opt.set_xtol_rel(1e-3);
-    opt.set_initial_step(0.15);
-    opt.set_min_objective(
-        [](const std::vector<double>& x, std::vector<double>&, void* data) {
-          return (*static_cast<std::function<double(const std::vector<double>&)>*>(data))(x);
-        },
-        &obj);
-    double fv = 0;
-    opt.optimize(u, fv);
-  } catch (const std::exception&) {
-    // Roundoff-limited or max-eval stops are fine: keep the best point seen.
-  }
-  *best_f = fb;
-  return best;
-}
 
 // Student-t 0.975 quantile for n - 1 degrees of freedom (n >= 2); 1.96 beyond the table.
 double StudentT975(int n) {
@@ -244,24 +33,343 @@ double StudentT975(int n) {
   return dof <= 30 ? kT[dof - 1] : 1.96 + 2.4 / dof;
 }
 
+// The state the steps of the loop share: the prepared cases, the model so far and its
+// residuals on fit and held-out data.
+struct Loop {
+  Loop(const UpdateProblem& p, const UpdateOptions& o, const Progress& pr, long* sims)
+      : problem(p), o(o), progress(pr), ev(o, sims) {}
+  const UpdateProblem& problem;
+  const UpdateOptions& o;
+  const Progress& progress;
+  Evaluator ev;
+  std::vector<Prepared> fit, hold;
+  double fs = 0;
+  double n_terms = 1;  // Terms of the fit residual (the same for every twin).
+  Model model;
+  Residual cur_fit, cur_hold;
+
+  double Aic(const Residual& r, int k) const {
+    return n_terms * std::log(std::max(r.rss(), 1e-12) / n_terms) + 2.0 * k;
+  }
+  // RSS of the fit data with the effect added at x.
+  double Rss(EffectKind e, const std::vector<double>& x, std::uint64_t seed, int replicates) const {
+    return ev.Eval(fit, model.With(e, x), seed, replicates).rss();
+  }
+};
+
+// Why the loop stopped before it ran out of steps or candidates (none: it ran out).
+struct Stop {
+  bool stopped = false;
+  VerdictKind kind = VerdictKind::kNoImprovement;
+  std::string detail;  // kNotIdentifiable: "a vs b" or "a (flat profile: p)".
+};
+
+// "improved: a, b[; then <why it stopped>]", "no improvement" or "not identifiable: a vs b".
+Verdict MakeVerdict(const std::vector<EffectKind>& added, const Stop& stop,
+                    const std::vector<TermGroup>& unexplained) {
+  std::string why;
+  if (stop.stopped) {
+    why = VerdictName(stop.kind);
+    if (stop.kind == VerdictKind::kNotIdentifiable) why += ": " + stop.detail;
+  }
+  if (!unexplained.empty() && stop.kind != VerdictKind::kNotIdentifiable) {
+    std::string groups;
+    for (TermGroup g : unexplained)
+      groups += (groups.empty() ? "" : ", ") + std::string(TermGroupName(g));
+    why = std::string(VerdictName(VerdictKind::kUnexplainedResidual)) + " (" + groups + ")";
+    if (added.empty()) {
+      return {VerdictKind::kUnexplainedResidual, why};
+    }
+  }
+  std::string names;
+  for (EffectKind e : added) names += (names.empty() ? "" : ", ") + std::string(EffectName(e));
+  Verdict v;
+  if (added.empty()) {
+    v.kind = stop.stopped ? stop.kind : VerdictKind::kNoImprovement;
+    v.message = why.empty() ? VerdictName(VerdictKind::kNoImprovement) : why;
+  } else {
+    v.kind = VerdictKind::kImproved;
+    v.message = "improved: " + names + (why.empty() ? std::string() : "; then " + why);
+  }
+  return v;
+}
+
+struct Candidate {
+  CandidateScore score;
+  EffectSpec spec;
+  Residual residual;
+  std::vector<double> lo, hi;  // The refit keeps to these.
+};
+
+// For each applicable effect not yet in the model: the data-driven initial estimate, a search
+// bracket from the effect's spec, and a short search with ranking_replicates twins
+// (docs/update.md §3.2). Best first.
+std::vector<Candidate> RankCandidates(const Loop& L) {
+  const UpdateOptions& o = L.o;
+  std::vector<Candidate> cands;
+  const Signature twin_now = L.ev.TwinSignature(L.fit[0], L.model);
+  const twin::TwinParameters params_now =
+      ApplyEffects(L.problem.fit[0].declared, L.model.effects, L.model.values);
+  for (EffectKind kind : o.candidates) {
+    if (std::find(L.model.effects.begin(), L.model.effects.end(), kind) != L.model.effects.end())
+      continue;
+    Candidate c;
+    c.score.effect = kind;
+    c.score.applicable = EffectApplicable(kind, L.fit[0].measured);
+    if (!c.score.applicable) continue;
+    c.spec = GetEffectSpec(kind, L.fs);
+    const EffectSpec& spec = c.spec;
+    std::vector<double> x0 = InitialEstimate(kind, L.fit[0].measured, twin_now, params_now);
+    for (const auto& ps : spec.params) {
+      c.lo.push_back(ps.lower);
+      c.hi.push_back(ps.upper);
+    }
+    auto rss_at = [&](const std::vector<double>& v) {
+      return L.Rss(kind, v, o.seed, o.ranking_replicates);
+    };
+    if (spec.search == SearchRange::kProbeScaled) {
+      // Linear in the force: scale a probe to the excess level of the measured line.
+      const std::size_t order = spec.probe_shaft_order;
+      const Signature probe = L.ev.TwinSignature(L.fit[0], L.model.With(kind, x0));
+      const auto norm = [&](const Signature& s) {
+        return order < s.shaft.size() ? s.shaft[order].level() / s.stats.std_dev : 0.0;
+      };
+      const double am = norm(L.fit[0].measured), a0 = norm(twin_now), ap = norm(probe);
+      const double num = am * am - a0 * a0, den = ap * ap - a0 * a0;
+      if (den > 0 && num > 0) x0[0] = std::clamp(x0[0] * std::sqrt(num / den), c.lo[0], c.hi[0]);
+    }
+    double lo = 0, hi = 0;
+    SearchBracket(spec, x0[0], CurrentValues(kind, params_now)[0], &lo, &hi);
+    x0[0] = std::clamp(x0[0], lo, hi);
+    c.lo[0] = lo;
+    c.hi[0] = hi;
+    double best = 0;
+    const std::vector<double> v =
+        spec.closed_form ? x0 : internal::SearchBox(rss_at, c.lo, c.hi, x0, o.ranking_evaluations,
+                                                    &best);
+    if (spec.closed_form) best = rss_at(v);
+    c.score.values = v;
+    c.residual = L.ev.Eval(L.fit, L.model.With(kind, v), o.seed, o.ranking_replicates);
+    c.score.combined = c.residual.combined();
+    c.score.aic = L.Aic(c.residual, L.model.num_params() + static_cast<int>(v.size()));
+    cands.push_back(std::move(c));
+  }
+  std::sort(cands.begin(), cands.end(),
+            [](const Candidate& a, const Candidate& b) { return a.score.aic < b.score.aic; });
+  return cands;
+}
+
+// Two effects the data cannot tell apart: both explain the residual about equally well and
+// change it in the same direction (docs/update.md §3.3). Returns the candidate to try: the
+// best, or the best distinct one that also helps (the pair may become separable once it is
+// in). st->confused_with keeps the best's confusion when no such candidate exists.
+std::size_t ChooseSeparable(const Loop& L, const std::vector<Candidate>& cands,
+                            const Residual& rank_base, double aic_pre, int step, Step* st,
+                            std::vector<std::string>* notes) {
+  const UpdateOptions& o = L.o;
+  auto confused = [&](std::size_t i) {
+    std::vector<EffectKind> out;
+    const std::vector<double> di = internal::Difference(cands[i].residual, rank_base);
+    for (std::size_t j = 0; j < cands.size(); ++j) {
+      if (j == i) continue;
+      if (std::abs(cands[j].score.aic - cands[i].score.aic) > o.min_aic_drop) continue;
+      if (cands[j].score.aic > aic_pre - o.min_aic_drop) continue;
+      if (internal::Cosine(di, internal::Difference(cands[j].residual, rank_base)) >=
+          o.identifiability_cosine)
+        out.push_back(cands[j].score.effect);
+    }
+    return out;
+  };
+  st->confused_with = confused(0);
+  if (st->confused_with.empty()) return 0;
+  for (std::size_t j = 1; j < cands.size(); ++j) {
+    if (cands[j].score.aic > aic_pre - o.min_aic_drop) break;
+    if (std::find(st->confused_with.begin(), st->confused_with.end(), cands[j].score.effect) !=
+        st->confused_with.end())
+      continue;
+    if (confused(j).empty()) {
+      st->confused_with.clear();
+      notes->push_back(std::string("step ") + std::to_string(step + 1) + ": " +
+                       EffectName(cands[0].score.effect) +
+                       " was deferred (not yet separable); tried " +
+                       EffectName(cands[j].score.effect) + " first");
+      return j;
+    }
+  }
+  return 0;
+}
+
+// The chosen effect refitted with refit_evaluations simulations of twin_replicates twins, in
+// the ranking's bracket; closed-form effects keep their values.
+std::vector<double> Refit(const Loop& L, const Candidate& best) {
+  if (best.spec.closed_form) return best.score.values;
+  auto rss_at = [&](const std::vector<double>& x) {
+    return L.Rss(best.score.effect, x, L.o.seed, 0);
+  };
+  double fb = 0;
+  return internal::SearchBox(rss_at, best.lo, best.hi, best.score.values, L.o.refit_evaluations,
+                             &fb);
+}
+
+// 95% intervals: profile likelihood, one parameter at a time with the others at the optimum
+// (docs/update.md §3.5); closed-form parameters from the measured line's floor.
+std::vector<ParamEstimate> Intervals(const Loop& L, const Candidate& best,
+                                     const std::vector<double>& v, double rss_min) {
+  const EffectSpec& spec = best.spec;
+  std::vector<ParamEstimate> out;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const ParameterSpec& ps = spec.params[i];
+    ParamEstimate pe;
+    pe.name = ps.name;
+    pe.unit = ps.unit;
+    pe.value = v[i];
+    if (spec.closed_form) {
+      const double half = ClosedFormHalfWidth(spec, i, v, L.fit[0].measured);
+      pe.lower95 = std::max(ps.lower, v[i] - half);
+      pe.upper95 = std::min(ps.upper, v[i] + half);
+      pe.profile_lower95 = pe.lower95;
+      pe.profile_upper95 = pe.upper95;
+      out.push_back(pe);
+      continue;
+    }
+    auto delta = [&](double x) {
+      std::vector<double> w = v;
+      w[i] = x;
+      return L.n_terms *
+             std::log(std::max(L.Rss(best.score.effect, w, L.o.seed, 0), 1e-12) /
+                      std::max(rss_min, 1e-12));
+    };
+    for (int side = 0; side < 2; ++side) {
+      const double bound = side == 0 ? ps.lower : ps.upper;
+      double inside = v[i], outside = bound;
+      bool at_bound = false;
+      if (std::abs(bound - v[i]) < 1e-15 || delta(bound) <= kChi2_95) {
+        at_bound = true;
+      } else {
+        // First a point near the optimum, so that narrow intervals are found in few steps.
+        const double near = v[i] + 0.02 * (bound - v[i]);
+        if (delta(near) > kChi2_95) outside = near;
+        else inside = near;
+        for (int it = 0; it < L.o.profile_evaluations; ++it) {
+          const double mid = 0.5 * (inside + outside);
+          (delta(mid) <= kChi2_95 ? inside : outside) = mid;
+        }
+      }
+      const double edge = at_bound ? bound : 0.5 * (inside + outside);
+      if (side == 0) {
+        pe.lower95 = edge;
+        pe.lower_at_bound = at_bound;
+      } else {
+        pe.upper95 = edge;
+        pe.upper_at_bound = at_bound;
+      }
+    }
+    pe.identifiable = !(pe.lower_at_bound && pe.upper_at_bound);
+    pe.profile_lower95 = pe.lower95;
+    pe.profile_upper95 = pe.upper95;
+    out.push_back(pe);
+  }
+  return out;
+}
+
+// The acceptance checks of docs/update.md §3.6 for one step.
+struct Judgement {
+  bool aic_ok = false, significant = false, hold_ok = false, replicate_ok = true;
+  bool identifiable = true;
+  bool signature_ok = true;
+  double signature_share = 0.0;  // Share of the fit gain in the effect's own groups.
+  Residual new_hold;
+  std::string note;  // "fit AIC a -> b; held-out ... ; rejected: ..." as reported.
+  bool accepted() const { return aic_ok && hold_ok && significant && signature_ok && replicate_ok; }
+};
+
+Judgement Judge(const Loop& L, const EffectSpec& spec, const Step& st, const Model& trial,
+                const Residual& new_fit, double aic_now) {
+  const UpdateOptions& o = L.o;
+  Judgement j;
+  // The effect must be there: some strength parameter's interval excludes the effect-free
+  // value (shape parameters such as the line frequency do not count).
+  const std::vector<double> null_values = CurrentValues(
+      st.effect, ApplyEffects(L.problem.fit[0].declared, L.model.effects, L.model.values));
+  for (std::size_t i = 0; i < st.params.size(); ++i) {
+    if (!spec.params[i].strength) continue;
+    const ParamEstimate& pe = st.params[i];
+    if (null_values[i] < pe.lower95 || null_values[i] > pe.upper95) j.significant = true;
+  }
+  j.new_hold = L.hold.empty() ? Residual{} : L.ev.Eval(L.hold, trial);
+  const double aic_new = L.Aic(new_fit, trial.num_params());
+  j.aic_ok = aic_new < aic_now - o.min_aic_drop;
+  // "Improves the held-out data by 5%": the share of the held-out residual sum of squares
+  // (the quantity every fit minimises) that the effect explains (docs/update.md §3.6).
+  auto gain = [](const Residual& before, const Residual& after) {
+    return (before.rss() - after.rss()) / std::max(before.rss(), 1e-300);
+  };
+  const double hold_gain = L.hold.empty() ? kNaN : gain(L.cur_hold, j.new_hold);
+  j.hold_ok = L.hold.empty() || hold_gain >= o.min_holdout_improvement;
+  // Where the gain comes from: an effect that takes most of it from groups outside its own
+  // signature soaks up a mismatch that it does not stand for.
+  double own = 0, total = 0;
+  for (std::size_t i = 0; i < new_fit.terms.size() && i < L.cur_fit.terms.size(); ++i) {
+    const double d = L.cur_fit.terms[i].value * L.cur_fit.terms[i].value -
+                     new_fit.terms[i].value * new_fit.terms[i].value;
+    total += d;
+    if (std::find(spec.explains.begin(), spec.explains.end(), new_fit.terms[i].group) !=
+        spec.explains.end())
+      own += d;
+  }
+  j.signature_share = total > 0 ? own / total : 0.0;
+  j.signature_ok = o.min_signature_share <= 0 || j.signature_share >= o.min_signature_share;
+  // Replicate with another twin seed: an improvement that only fits the twin's own noise
+  // realisation (common random numbers make that possible) does not survive it.
+  if (j.aic_ok && j.hold_ok && j.significant && j.signature_ok) {
+    const std::uint64_t seed2 = o.seed + 0x9E3779B97F4A7C15ULL;
+    const Residual f0 = L.ev.Eval(L.fit, L.model, seed2), f1 = L.ev.Eval(L.fit, trial, seed2);
+    j.replicate_ok =
+        L.Aic(f1, trial.num_params()) < L.Aic(f0, L.model.num_params()) - o.min_aic_drop;
+    if (j.replicate_ok && !L.hold.empty()) {
+      j.replicate_ok = gain(L.ev.Eval(L.hold, L.model, seed2), L.ev.Eval(L.hold, trial, seed2)) >=
+                       o.min_holdout_improvement;
+    }
+  }
+  j.identifiable = st.confused_with.empty() &&
+                   std::all_of(st.params.begin(), st.params.end(),
+                               [](const ParamEstimate& p) { return p.identifiable; });
+  std::ostringstream note;
+  note << "fit AIC " << aic_now << " -> " << aic_new << "; held-out combined residual "
+       << (L.hold.empty() ? kNaN : L.cur_hold.combined()) << " -> "
+       << (L.hold.empty() ? kNaN : j.new_hold.combined()) << " (sum of squares "
+       << (hold_gain >= 0 ? "-" : "+") << 100 * std::abs(hold_gain) << "%)";
+  if (!j.accepted()) {
+    note << "; rejected: "
+         << (!j.aic_ok ? "fit AIC does not drop by " + std::to_string(o.min_aic_drop)
+             : !j.significant ? std::string("the 95% interval holds the effect-free value")
+             : !j.hold_ok ? "held-out residual falls by less than " +
+                                std::to_string(100 * o.min_holdout_improvement) + "%"
+             : !j.signature_ok
+                 ? "only " + std::to_string(100 * j.signature_share) +
+                       "% of the fit gain lies in the effect's own signature (model mismatch)"
+                 : std::string("the gain does not survive a second twin seed"));
+  }
+  j.note = note.str();
+  return j;
+}
+
 // Parametric bootstrap of one effect's parameters (docs/update.md §3.5). Each replicate
 // simulates pseudo-measured records, as long as the fit records, from the updated twin with a
-// fresh seed, and refits the effect against a single-seed twin with another fresh seed, with
-// the other effects held. The spread of the refits includes both realisations, measured and
-// twin; with one twin seed instead of twin_replicates it errs on the wide side.
-std::vector<std::vector<double>> Bootstrap(const Evaluator& ev, const UpdateProblem& problem,
-                                           const Model& model, EffectKind effect,
-                                           const std::vector<double>& v,
-                                           const std::vector<double>& lo,
-                                           const std::vector<double>& hi, const UpdateOptions& o) {
-  const Model trial = model.With(effect, v);
+// fresh seed, and refits the effect against twins with another fresh seed, with the other
+// effects held. The spread of the refits includes both realisations, measured and twin.
+std::vector<std::vector<double>> Bootstrap(const Loop& L, const Candidate& best,
+                                           const std::vector<double>& v) {
+  const UpdateOptions& o = L.o;
+  const EffectKind effect = best.score.effect;
+  const Model trial = L.model.With(effect, v);
   std::vector<std::vector<double>> out;
   for (int b = 0; b < o.bootstrap_replicates; ++b) {
     const std::uint64_t measured_seed = o.seed + 0x2545F4914F6CDD1DULL * (2 * b + 1);
     const std::uint64_t twin_seed = o.seed + 0x2545F4914F6CDD1DULL * (2 * b + 2);
     std::vector<Case> pseudo;
-    pseudo.reserve(problem.fit.size());  // Prepared points into it.
-    for (const Case& c : problem.fit) {
+    pseudo.reserve(L.problem.fit.size());  // Prepared points into it.
+    for (const Case& c : L.problem.fit) {
       Case pc = c;
       twin::SimOptions so;
       so.duration_s = static_cast<double>(c.samples.size()) / c.fs_hz;
@@ -271,26 +379,193 @@ std::vector<std::vector<double>> Bootstrap(const Evaluator& ev, const UpdateProb
       const ingest::Recording rec =
           twin::Simulate(ApplyEffects(c.declared, trial.effects, trial.values), so);
       const std::vector<double>& x = rec.channels[rec.ChannelIndex(o.twin_channel)].samples;
-      pc.samples.assign(x.begin(), x.begin() + static_cast<long>(std::min(x.size(), c.samples.size())));
+      pc.samples.assign(x.begin(),
+                        x.begin() + static_cast<long>(std::min(x.size(), c.samples.size())));
       pc.label = c.label + " (bootstrap " + std::to_string(b + 1) + ")";
       pseudo.push_back(std::move(pc));
     }
     std::vector<Prepared> pp;
-    for (const Case& c : pseudo) pp.push_back(ev.Prepare(c));
+    for (const Case& c : pseudo) pp.push_back(L.ev.Prepare(c));
     auto rss_at = [&](const std::vector<double>& x) {
-      return ev.Eval(pp, model.With(effect, x), twin_seed).rss();
+      return L.ev.Eval(pp, L.model.With(effect, x), twin_seed).rss();
     };
     double fb = 0;
-    std::vector<double> w = v;
-    if (v.size() == 1) {
-      w[0] = GoldenSearch([&](double x) { return rss_at({x}); }, lo[0], hi[0], v[0],
-                          o.bootstrap_evaluations, &fb);
-    } else {
-      w = BoxSearch(rss_at, lo, hi, v, o.bootstrap_evaluations, &fb);
-    }
-    out.push_back(w);
+    out.push_back(internal::SearchBox(rss_at, best.lo, best.hi, v, o.bootstrap_evaluations, &fb));
   }
   return out;
+}
+
+// Widens each interval to the hull of the profile interval and value ± t·sd(bootstrap).
+void BootstrapIntervals(const Loop& L, const Candidate& best, const std::vector<double>& v,
+                        Step* st) {
+  const EffectSpec& spec = best.spec;
+  if (L.o.bootstrap_replicates <= 0 || spec.closed_form) return;
+  L.progress.Report("update: bootstrap of " + std::string(EffectName(st->effect)) + " (" +
+                    std::to_string(L.o.bootstrap_replicates) + " pseudo-measured records)");
+  const std::vector<std::vector<double>> reps = Bootstrap(L, best, v);
+  const int nb = static_cast<int>(reps.size());
+  for (std::size_t i = 0; i < st->params.size(); ++i) {
+    ParamEstimate& pe = st->params[i];
+    double mean = 0, ss = 0;
+    for (const auto& r : reps) mean += r[i] / nb;
+    for (const auto& r : reps) ss += (r[i] - mean) * (r[i] - mean);
+    pe.bootstrap_sd = std::sqrt(ss / std::max(1, nb - 1));
+    pe.bootstrap_n = nb;
+    const double half = StudentT975(nb) * pe.bootstrap_sd;
+    const double lo95 = std::max(spec.params[i].lower, pe.value - half);
+    const double hi95 = std::min(spec.params[i].upper, pe.value + half);
+    if (lo95 < pe.lower95) {
+      pe.lower95 = lo95;
+      pe.lower_at_bound = lo95 <= spec.params[i].lower;
+    }
+    if (hi95 > pe.upper95) {
+      pe.upper95 = hi95;
+      pe.upper_at_bound = hi95 >= spec.params[i].upper;
+    }
+  }
+}
+
+// One step: rank, choose, refit, intervals, judge, bootstrap. Returns false when the loop
+// stops (the verdict's stop reason set), true when an effect was added.
+bool RunStep(Loop& L, int step, UpdateResult* result, Stop* stop) {
+  const UpdateOptions& o = L.o;
+  std::vector<Candidate> cands = RankCandidates(L);
+  if (cands.empty()) {
+    result->notes.push_back("no applicable effect left to try");
+    return false;
+  }
+  Step st;
+  for (const Candidate& c : cands) st.ranking.push_back(c.score);
+  // Ranking compares like with like: the current model at the ranking's replicates.
+  const Residual rank_base = o.ranking_replicates == o.twin_replicates
+                                 ? L.cur_fit
+                                 : L.ev.Eval(L.fit, L.model, o.seed, o.ranking_replicates);
+  const double aic_pre = L.Aic(rank_base, L.model.num_params());
+  const Candidate& best =
+      cands[ChooseSeparable(L, cands, rank_base, aic_pre, step, &st, &result->notes)];
+  st.effect = best.score.effect;
+  st.fit_before = internal::ToMetrics(L.cur_fit, L.model.num_params());
+  st.holdout_before = internal::ToMetrics(L.cur_hold, L.model.num_params());
+  const double aic_now = L.Aic(L.cur_fit, L.model.num_params());
+  {
+    std::ostringstream m;
+    m << "update: step " << step + 1 << ": best candidate " << EffectName(st.effect)
+      << " (ranking AIC " << best.score.aic << " vs " << aic_pre << " now)";
+    L.progress.Report(m.str());
+  }
+  const std::vector<double> v = Refit(L, best);
+  const Model trial = L.model.With(st.effect, v);
+  const Residual new_fit = L.ev.Eval(L.fit, trial);
+  st.params = Intervals(L, best, v, new_fit.rss());
+  st.fit_after = internal::ToMetrics(new_fit, trial.num_params());
+  Judgement j = Judge(L, best.spec, st, trial, new_fit, aic_now);
+  st.holdout_after = internal::ToMetrics(j.new_hold, trial.num_params());
+  if (!j.accepted()) {
+    st.note = j.note;
+    result->steps.push_back(st);
+    *stop = {true, VerdictKind::kNoImprovement, ""};
+    L.progress.Report("update: " + st.note);
+    return false;
+  }
+  if (!j.identifiable) {
+    std::string other;
+    for (EffectKind e : st.confused_with) other += std::string(" vs ") + EffectName(e);
+    if (other.empty()) other = " (flat profile: " + st.params.front().name + ")";
+    st.note = j.note + "; not identifiable" + other;
+    result->steps.push_back(st);
+    *stop = {true, VerdictKind::kNotIdentifiable, std::string(EffectName(st.effect)) + other};
+    L.progress.Report("update: " + st.note);
+    return false;
+  }
+  BootstrapIntervals(L, best, v, &st);
+  st.accepted = true;
+  st.note = j.note;
+  L.progress.Report("update: added " + std::string(EffectName(st.effect)) + ": " + st.note);
+  result->steps.push_back(st);
+  L.model = trial;
+  L.cur_fit = new_fit;
+  L.cur_hold = j.new_hold;
+  result->added.push_back(st.effect);
+  return true;
+}
+
+// RMS of each term group of a residual (NaN where the group has no term).
+std::vector<double> GroupRms(const Residual& r) {
+  std::vector<double> ss(kNumTermGroups, 0.0), n(kNumTermGroups, 0.0);
+  for (const Term& t : r.terms) {
+    ss[static_cast<int>(t.group)] += t.value * t.value;
+    n[static_cast<int>(t.group)] += 1;
+  }
+  for (int g = 0; g < kNumTermGroups; ++g) ss[g] = n[g] > 0 ? std::sqrt(ss[g] / n[g]) : kNaN;
+  return ss;
+}
+
+// Hook for the structure identification of issue "Sim-to-real, part 1" (branch `size`): the
+// resonance band, sensor gain and noise level are to be identified on the measured record
+// before RunUpdate attributes effects, so that the declared twin does not differ from the
+// measurement everywhere. Until then, what it would remove shows up here as unexplained.
+//
+// The residual groups of the final model far above the noise floor: the floor of a group is
+// the RMS that two twins of the same model leave between them (the first twin seed set
+// against a second one, treated as the measurement), averaged over the replicates.
+std::vector<TermGroup> Unexplained(const Loop& L) {
+  const std::vector<Prepared>& ps = L.hold.empty() ? L.fit : L.hold;
+  const Residual& now = L.hold.empty() ? L.cur_fit : L.cur_hold;
+  const std::uint64_t seed2 = L.o.seed + 0x9E3779B97F4A7C15ULL;
+  // The twins' detections differ between seeds, so the replicates' terms are pooled per
+  // group rather than averaged term by term.
+  std::vector<Residual> pairs;
+  for (const Prepared& p : ps) {
+    for (int r = 0; r < L.o.twin_replicates; ++r) {
+      pairs.push_back(ComputeResidual(
+          L.ev.TwinSignature(p, L.model, Evaluator::ReplicateSeed(seed2, r)),
+          L.ev.TwinSignature(p, L.model, Evaluator::ReplicateSeed(L.o.seed, r)), L.o.residual));
+    }
+  }
+  const std::vector<double> floor = GroupRms(Concatenate(pairs)), level = GroupRms(now);
+  std::vector<std::pair<double, TermGroup>> out;
+  for (int g = 0; g < kNumTermGroups; ++g) {
+    if (!std::isfinite(level[g])) continue;
+    const double f = std::isfinite(floor[g]) ? floor[g] : 0.0;
+    if (level[g] > L.o.unexplained_factor * std::max(f, 0.1) && level[g] > 0.3)
+      out.push_back({level[g], static_cast<TermGroup>(g)});
+  }
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  std::vector<TermGroup> groups;
+  for (const auto& [v, g] : out) groups.push_back(g);
+  return groups;
+}
+
+// Final metrics, the headline per record before and after, and the verdict.
+void Summarize(const Loop& L, const Stop& stop, UpdateResult* result) {
+  if (L.hold.empty()) {
+    result->notes.push_back("no held-out data: effects were accepted on the fit AIC alone");
+  }
+  result->final_fit = internal::ToMetrics(L.cur_fit, L.model.num_params());
+  result->final_holdout = internal::ToMetrics(L.cur_hold, L.model.num_params());
+  result->twin_after = L.ev.TwinSignature(L.fit[0], L.model);
+  for (int held = 0; held < 2; ++held) {
+    for (const Prepared& p : held ? L.hold : L.fit) {
+      const Residual b = L.ev.Eval({p}, Model{});
+      const Residual a = L.ev.Eval({p}, L.model);
+      CaseError ce;
+      ce.label = p.c->label;
+      ce.held_out = held == 1;
+      ce.measured_fault_hz = b.measured_fault_hz;
+      ce.twin_before_hz = b.twin_fault_hz;
+      ce.twin_after_hz = a.twin_fault_hz;
+      ce.error_before_pct = b.fault_frequency_error_pct;
+      ce.error_after_pct = a.fault_frequency_error_pct;
+      ce.combined_before = b.combined();
+      ce.combined_after = a.combined();
+      ce.shaft_speed_hz = p.c->declared.operating.shaft_speed_hz;
+      ce.radial_load_n = p.c->declared.operating.radial_load_n;
+      ce.condition_source = p.c->condition_source;
+      result->cases.push_back(ce);
+    }
+  }
+  result->unexplained = Unexplained(L);
+  result->verdict = MakeVerdict(result->added, stop, result->unexplained);
 }
 
 }  // namespace
@@ -324,6 +599,9 @@ void UpdateOptions::Validate() const {
   if (bootstrap_replicates != 0 && (bootstrap_replicates < 3 || bootstrap_replicates > 1000))
     reject("bootstrap_replicates", bootstrap_replicates, "0 or in [3, 1000]");
   if (bootstrap_evaluations < 3) reject("bootstrap_evaluations", bootstrap_evaluations, ">= 3");
+  if (!(min_signature_share >= 0 && min_signature_share <= 1))
+    reject("min_signature_share", min_signature_share, "in [0, 1]");
+  if (!(unexplained_factor >= 1)) reject("unexplained_factor", unexplained_factor, ">= 1");
   if (!(identifiability_cosine > 0 && identifiability_cosine <= 1))
     reject("identifiability_cosine", identifiability_cosine, "in (0, 1]");
 }
@@ -384,14 +662,17 @@ UpdateProblem MakeProblem(const std::vector<MeasuredInput>& fit,
       p.holdout.push_back(MakeCase(in.recording, in.channel, in.fault,
                                    in.label + " (second half)", n / 2, n,
                                    resonator_frequency_hz));
+      p.holdout.back().condition_source = in.condition_source;
     } else {
       p.fit.push_back(MakeCase(in.recording, in.channel, in.fault, in.label, 0, 0,
                                resonator_frequency_hz));
     }
+    p.fit.back().condition_source = in.condition_source;
   }
   for (const MeasuredInput& in : holdout) {
     p.holdout.push_back(MakeCase(in.recording, in.channel, in.fault, in.label, 0, 0,
                                  resonator_frequency_hz));
+    p.holdout.back().condition_source = in.condition_source;
   }
   std::string names;
   for (const Case& c : p.holdout) names += (names.empty() ? "" : ", ") + c.label;
@@ -411,379 +692,49 @@ twin::TwinParameters ApplyEffects(const twin::TwinParameters& declared,
   return p;
 }
 
+const char* VerdictName(VerdictKind kind) {
+  switch (kind) {
+    case VerdictKind::kImproved: return "improved";
+    case VerdictKind::kNoImprovement: return "no improvement";
+    case VerdictKind::kNotIdentifiable: return "not identifiable";
+    case VerdictKind::kUnexplainedResidual: return "unexplained residual";
+  }
+  return "?";
+}
+
+std::ostream& operator<<(std::ostream& os, const Verdict& v) { return os << v.message; }
+
 UpdateResult RunUpdate(const UpdateProblem& problem, const UpdateOptions& o,
                        const Progress& progress) {
   o.Validate();
   if (problem.fit.empty()) throw ConfigError("UpdateProblem::fit is empty; give a measured record");
   UpdateResult result;
   result.holdout_description = problem.holdout_description;
-  Evaluator ev(o, &result.simulations);
+  Loop L(problem, o, progress, &result.simulations);
+  for (const Case& c : problem.fit) L.fit.push_back(L.ev.Prepare(c));
+  for (const Case& c : problem.holdout) L.hold.push_back(L.ev.Prepare(c));
+  L.fs = problem.fit[0].fs_hz;
+  result.measured = L.fit[0].measured;
 
-  std::vector<Prepared> fit, hold;
-  for (const Case& c : problem.fit) fit.push_back(ev.Prepare(c));
-  for (const Case& c : problem.holdout) hold.push_back(ev.Prepare(c));
-  const double fs = problem.fit[0].fs_hz;
-  result.measured = fit[0].measured;
-
-  Model model;
-  Residual cur_fit = ev.Eval(fit, model);
-  Residual cur_hold = hold.empty() ? Residual{} : ev.Eval(hold, model);
-  result.initial_fit = ToMetrics(cur_fit, 0);
-  result.initial_holdout = ToMetrics(cur_hold, 0);
-  result.twin_before = ev.TwinSignature(fit[0], model);
+  // Structure identification hook (issue "Sim-to-real, part 1", branch `size`): identify the
+  // resonance band, sensor gain and noise level of the measured records here, into each
+  // case's declared twin, before the declared twin is first evaluated and effects are ranked.
+  L.cur_fit = L.ev.Eval(L.fit, L.model);
+  L.cur_hold = L.hold.empty() ? Residual{} : L.ev.Eval(L.hold, L.model);
+  result.initial_fit = internal::ToMetrics(L.cur_fit, 0);
+  result.initial_holdout = internal::ToMetrics(L.cur_hold, 0);
+  result.twin_before = L.ev.TwinSignature(L.fit[0], L.model);
   std::ostringstream msg;
-  msg << "update: initial combined residual " << cur_fit.combined() << " (fit), "
-      << (hold.empty() ? kNaN : cur_hold.combined()) << " (held out)";
+  msg << "update: initial combined residual " << L.cur_fit.combined() << " (fit), "
+      << (L.hold.empty() ? kNaN : L.cur_hold.combined()) << " (held out)";
   progress.Report(msg.str());
+  L.n_terms = std::max<double>(1.0, static_cast<double>(L.cur_fit.terms.size()));
 
-  const double n_terms = std::max<double>(1.0, static_cast<double>(cur_fit.terms.size()));
-  auto aic = [&](const Residual& r, int k) {
-    return n_terms * std::log(std::max(r.rss(), 1e-12) / n_terms) + 2.0 * k;
-  };
-
+  Stop stop;
   for (int step = 0; step < o.max_steps; ++step) {
-    struct Candidate {
-      CandidateScore score;
-      Residual residual;
-      std::vector<double> lo, hi;
-    };
-    std::vector<Candidate> cands;
-    const Signature twin_now = ev.TwinSignature(fit[0], model);
-    const twin::TwinParameters params_now =
-        ApplyEffects(problem.fit[0].declared, model.effects, model.values);
-    for (EffectKind kind : o.candidates) {
-      if (std::find(model.effects.begin(), model.effects.end(), kind) != model.effects.end())
-        continue;
-      Candidate c;
-      c.score.effect = kind;
-      c.score.applicable = EffectApplicable(kind, fit[0].measured);
-      if (!c.score.applicable) continue;
-      const EffectSpec spec = GetEffectSpec(kind, fs);
-      std::vector<double> x0 = InitialEstimate(kind, fit[0].measured, twin_now, params_now);
-      for (const auto& ps : spec.params) {
-        c.lo.push_back(ps.lower);
-        c.hi.push_back(ps.upper);
-      }
-      auto rss_at = [&](const std::vector<double>& v) {
-        return ev.Eval(fit, model.With(kind, v), o.seed, o.ranking_replicates).rss();
-      };
-      // Search brackets: narrow around closed-form estimates, the whole range otherwise.
-      double lo = c.lo[0], hi = c.hi[0];
-      if (kind == EffectKind::kSpeedError) {
-        lo = std::max(lo, x0[0] - 0.003);
-        hi = std::min(hi, x0[0] + 0.003);
-      } else if (kind == EffectKind::kContactAngle) {
-        lo = std::max(lo, x0[0] - 0.06);
-        hi = std::min(hi, x0[0] + 0.06);
-      } else if (kind == EffectKind::kResonance) {
-        // The smoothed-spectrum peak is coarse (100 Hz cells, and the twin's transfer shapes
-        // it); bracket it together with the current resonator frequency.
-        const double now = params_now.structure.resonator_frequency_hz;
-        lo = std::max(lo, 0.6 * std::min(x0[0], now));
-        hi = std::min(hi, 1.6 * std::max(x0[0], std::min(now, hi)));
-      } else if (kind == EffectKind::kUnbalance || kind == EffectKind::kMisalignment) {
-        // Linear in the force: scale a probe to the excess level of the measured line.
-        const std::size_t order = kind == EffectKind::kUnbalance ? 0 : 1;
-        const Signature probe = ev.TwinSignature(fit[0], model.With(kind, x0));
-        const auto norm = [&](const Signature& s) {
-          return order < s.shaft.size() ? s.shaft[order].level() / s.stats.std_dev : 0.0;
-        };
-        const double am = norm(fit[0].measured), a0 = norm(twin_now), ap = norm(probe);
-        const double num = am * am - a0 * a0, den = ap * ap - a0 * a0;
-        if (den > 0 && num > 0) x0[0] = std::clamp(x0[0] * std::sqrt(num / den), c.lo[0], c.hi[0]);
-        lo = 0.2 * x0[0];
-        hi = std::min(hi, 3.0 * x0[0]);
-      }
-      x0[0] = std::clamp(x0[0], lo, hi);
-      double best = 0;
-      std::vector<double> v = x0;
-      if (spec.closed_form) {
-        best = rss_at(v);
-      } else if (spec.params.size() == 1) {
-        v[0] = GoldenSearch([&](double x) { return rss_at({x}); }, lo, hi, x0[0],
-                            o.ranking_evaluations, &best);
-        c.lo[0] = lo;  // The refit keeps to the bracket.
-        c.hi[0] = hi;
-      } else {
-        v = BoxSearch(rss_at, c.lo, c.hi, x0, o.ranking_evaluations, &best);
-      }
-      c.score.values = v;
-      c.residual = ev.Eval(fit, model.With(kind, v), o.seed, o.ranking_replicates);
-      c.score.combined = c.residual.combined();
-      c.score.aic = aic(c.residual, model.num_params() + static_cast<int>(v.size()));
-      cands.push_back(std::move(c));
-    }
-    if (cands.empty()) {
-      result.notes.push_back("no applicable effect left to try");
-      break;
-    }
-    std::sort(cands.begin(), cands.end(),
-              [](const Candidate& a, const Candidate& b) { return a.score.aic < b.score.aic; });
-    Step st;
-    for (const Candidate& c : cands) st.ranking.push_back(c.score);
-    // Ranking compares like with like: the current model at the ranking's replicates.
-    const Residual rank_base =
-        o.ranking_replicates == o.twin_replicates ? cur_fit
-                                                  : ev.Eval(fit, model, o.seed, o.ranking_replicates);
-    const double aic_pre = aic(rank_base, model.num_params());
-    // Two effects the data cannot tell apart: both explain the residual about equally well
-    // and change it in the same direction. Then prefer a distinct effect that also helps (the
-    // pair may become separable once it is in); otherwise report "not identifiable".
-    auto confused = [&](std::size_t i) {
-      std::vector<EffectKind> out;
-      const std::vector<double> di = Difference(cands[i].residual, rank_base);
-      for (std::size_t j = 0; j < cands.size(); ++j) {
-        if (j == i) continue;
-        if (std::abs(cands[j].score.aic - cands[i].score.aic) > o.min_aic_drop) continue;
-        if (cands[j].score.aic > aic_pre - o.min_aic_drop) continue;
-        if (Cosine(di, Difference(cands[j].residual, rank_base)) >= o.identifiability_cosine)
-          out.push_back(cands[j].score.effect);
-      }
-      return out;
-    };
-    std::size_t chosen = 0;
-    st.confused_with = confused(0);
-    if (!st.confused_with.empty()) {
-      for (std::size_t j = 1; j < cands.size(); ++j) {
-        if (cands[j].score.aic > aic_pre - o.min_aic_drop) break;
-        if (std::find(st.confused_with.begin(), st.confused_with.end(), cands[j].score.effect) !=
-            st.confused_with.end())
-          continue;
-        if (confused(j).empty()) {
-          chosen = j;
-          st.confused_with.clear();
-          result.notes.push_back(std::string("step ") + std::to_string(step + 1) + ": " +
-                                 EffectName(cands[0].score.effect) +
-                                 " was deferred (not yet separable); tried " +
-                                 EffectName(cands[j].score.effect) + " first");
-          break;
-        }
-      }
-    }
-    Candidate& best = cands[chosen];
-    st.effect = best.score.effect;
-    st.fit_before = ToMetrics(cur_fit, model.num_params());
-    st.holdout_before = ToMetrics(cur_hold, model.num_params());
-    const double aic_now = aic(cur_fit, model.num_params());
-    {
-      std::ostringstream m;
-      m << "update: step " << step + 1 << ": best candidate " << EffectName(st.effect)
-        << " (ranking AIC " << best.score.aic << " vs " << aic_pre << " now)";
-      progress.Report(m.str());
-    }
-
-    // Refit the winner with more evaluations.
-    const EffectSpec spec = GetEffectSpec(st.effect, fs);
-    std::vector<double> v = best.score.values;
-    auto rss_at = [&](const std::vector<double>& x) {
-      return ev.Eval(fit, model.With(st.effect, x)).rss();
-    };
-    if (!spec.closed_form) {
-      double fb = 0;
-      if (spec.params.size() == 1) {
-        v[0] = GoldenSearch([&](double x) { return rss_at({x}); }, best.lo[0], best.hi[0], v[0],
-                            o.refit_evaluations, &fb);
-      } else {
-        v = BoxSearch(rss_at, best.lo, best.hi, v, o.refit_evaluations, &fb);
-      }
-    }
-    const Model trial = model.With(st.effect, v);
-    const Residual new_fit = ev.Eval(fit, trial);
-    const double rss_min = new_fit.rss();
-
-    // Profile-likelihood intervals, one parameter at a time with the others at the optimum.
-    const EffectSpec full = GetEffectSpec(st.effect, fs);
-    for (std::size_t i = 0; i < v.size(); ++i) {
-      ParamEstimate pe;
-      pe.name = full.params[i].name;
-      pe.unit = full.params[i].unit;
-      pe.value = v[i];
-      if (spec.closed_form) {
-        // Additive lines: the measured line is known to within its noise floor.
-        double half = 0;
-        if (i == 0) {
-          half = 0.5 / std::max(fit[0].measured.duration_s, 1e-9);
-        } else {
-          for (const Line& l : fit[0].measured.line) {
-            if (std::abs(l.expected_hz - v[0] * static_cast<double>(i)) < 2.0) half = 2 * l.floor;
-          }
-        }
-        pe.lower95 = std::max(full.params[i].lower, v[i] - half);
-        pe.upper95 = std::min(full.params[i].upper, v[i] + half);
-        pe.profile_lower95 = pe.lower95;
-        pe.profile_upper95 = pe.upper95;
-        st.params.push_back(pe);
-        continue;
-      }
-      auto delta = [&](double x) {
-        std::vector<double> w = v;
-        w[i] = x;
-        return n_terms * std::log(std::max(rss_at(w), 1e-12) / std::max(rss_min, 1e-12));
-      };
-      for (int side = 0; side < 2; ++side) {
-        const double bound = side == 0 ? full.params[i].lower : full.params[i].upper;
-        double inside = v[i], outside = bound;
-        bool at_bound = false;
-        if (std::abs(bound - v[i]) < 1e-15 || delta(bound) <= kChi2_95) {
-          at_bound = true;
-        } else {
-          // First a point near the optimum, so that narrow intervals are found in few steps.
-          const double near = v[i] + 0.02 * (bound - v[i]);
-          if (delta(near) > kChi2_95) outside = near;
-          else inside = near;
-          for (int it = 0; it < o.profile_evaluations; ++it) {
-            const double mid = 0.5 * (inside + outside);
-            (delta(mid) <= kChi2_95 ? inside : outside) = mid;
-          }
-        }
-        const double edge = at_bound ? bound : 0.5 * (inside + outside);
-        if (side == 0) {
-          pe.lower95 = edge;
-          pe.lower_at_bound = at_bound;
-        } else {
-          pe.upper95 = edge;
-          pe.upper_at_bound = at_bound;
-        }
-      }
-      pe.identifiable = !(pe.lower_at_bound && pe.upper_at_bound);
-      pe.profile_lower95 = pe.lower95;
-      pe.profile_upper95 = pe.upper95;
-      st.params.push_back(pe);
-    }
-
-    // The effect must be there: some strength parameter's interval excludes the effect-free
-    // value (line_frequency_hz and speed_fluctuation_hz only shape the effect).
-    const std::vector<double> null_values = CurrentValues(st.effect, params_now);
-    bool significant = false;
-    for (std::size_t i = 0; i < st.params.size(); ++i) {
-      if (st.effect == EffectKind::kLineFrequency && i == 0) continue;
-      if (st.effect == EffectKind::kSpeedFluctuation && i == 1) continue;
-      const ParamEstimate& pe = st.params[i];
-      if (null_values[i] < pe.lower95 || null_values[i] > pe.upper95) significant = true;
-    }
-    st.fit_after = ToMetrics(new_fit, trial.num_params());
-    const Residual new_hold = hold.empty() ? Residual{} : ev.Eval(hold, trial);
-    st.holdout_after = ToMetrics(new_hold, trial.num_params());
-    const double aic_new = aic(new_fit, trial.num_params());
-    const bool aic_ok = aic_new < aic_now - o.min_aic_drop;
-    // "Improves the held-out data by 5%": the share of the held-out residual sum of squares
-    // (the quantity every fit minimises) that the effect explains (docs/update.md §3.6).
-    auto gain = [](const Residual& before, const Residual& after) {
-      return (before.rss() - after.rss()) / std::max(before.rss(), 1e-300);
-    };
-    const double hold_gain = hold.empty() ? kNaN : gain(cur_hold, new_hold);
-    bool hold_ok = hold.empty() || hold_gain >= o.min_holdout_improvement;
-    // Replicate with another twin seed: an improvement that only fits the twin's own noise
-    // realisation (common random numbers make that possible) does not survive it.
-    bool replicate_ok = true;
-    if (aic_ok && hold_ok && significant) {
-      const std::uint64_t seed2 = o.seed + 0x9E3779B97F4A7C15ULL;
-      const Residual f0 = ev.Eval(fit, model, seed2), f1 = ev.Eval(fit, trial, seed2);
-      replicate_ok = aic(f1, trial.num_params()) < aic(f0, model.num_params()) - o.min_aic_drop;
-      if (replicate_ok && !hold.empty()) {
-        replicate_ok = gain(ev.Eval(hold, model, seed2), ev.Eval(hold, trial, seed2)) >=
-                       o.min_holdout_improvement;
-      }
-    }
-    const bool identifiable =
-        st.confused_with.empty() &&
-        std::all_of(st.params.begin(), st.params.end(), [](const ParamEstimate& p) {
-          return p.identifiable;
-        });
-    std::ostringstream note;
-    note << "fit AIC " << aic_now << " -> " << aic_new << "; held-out combined residual "
-         << (hold.empty() ? kNaN : cur_hold.combined()) << " -> "
-         << (hold.empty() ? kNaN : new_hold.combined()) << " (sum of squares "
-         << (hold_gain >= 0 ? "-" : "+") << 100 * std::abs(hold_gain) << "%)";
-    if (!aic_ok || !hold_ok || !significant || !replicate_ok) {
-      note << "; rejected: "
-           << (!aic_ok ? "fit AIC does not drop by " + std::to_string(o.min_aic_drop)
-               : !significant ? std::string("the 95% interval holds the effect-free value")
-               : !hold_ok ? "held-out residual falls by less than " +
-                                std::to_string(100 * o.min_holdout_improvement) + "%"
-                          : std::string("the gain does not survive a second twin seed"));
-      st.note = note.str();
-      result.steps.push_back(st);
-      result.verdict = "no improvement";
-      progress.Report("update: " + st.note);
-      break;
-    }
-    if (!identifiable) {
-      std::string other;
-      for (EffectKind e : st.confused_with) other += std::string(" vs ") + EffectName(e);
-      if (other.empty()) other = " (flat profile: " + st.params.front().name + ")";
-      note << "; not identifiable" << other;
-      st.note = note.str();
-      result.steps.push_back(st);
-      result.verdict = std::string("not identifiable: ") + EffectName(st.effect) + other;
-      progress.Report("update: " + st.note);
-      break;
-    }
-    if (o.bootstrap_replicates > 0 && !spec.closed_form) {
-      progress.Report("update: bootstrap of " + std::string(EffectName(st.effect)) + " (" +
-                      std::to_string(o.bootstrap_replicates) + " pseudo-measured records)");
-      const std::vector<std::vector<double>> reps =
-          Bootstrap(ev, problem, model, st.effect, v, best.lo, best.hi, o);
-      const int nb = static_cast<int>(reps.size());
-      for (std::size_t i = 0; i < st.params.size(); ++i) {
-        ParamEstimate& pe = st.params[i];
-        double mean = 0, ss = 0;
-        for (const auto& r : reps) mean += r[i] / nb;
-        for (const auto& r : reps) ss += (r[i] - mean) * (r[i] - mean);
-        pe.bootstrap_sd = std::sqrt(ss / std::max(1, nb - 1));
-        pe.bootstrap_n = nb;
-        const double half = StudentT975(nb) * pe.bootstrap_sd;
-        const double lo95 = std::max(full.params[i].lower, pe.value - half);
-        const double hi95 = std::min(full.params[i].upper, pe.value + half);
-        if (lo95 < pe.lower95) {
-          pe.lower95 = lo95;
-          pe.lower_at_bound = lo95 <= full.params[i].lower;
-        }
-        if (hi95 > pe.upper95) {
-          pe.upper95 = hi95;
-          pe.upper_at_bound = hi95 >= full.params[i].upper;
-        }
-      }
-    }
-    st.accepted = true;
-    st.note = note.str();
-    progress.Report("update: added " + std::string(EffectName(st.effect)) + ": " + st.note);
-    result.steps.push_back(st);
-    model = trial;
-    cur_fit = new_fit;
-    cur_hold = new_hold;
-    result.added.push_back(st.effect);
+    if (!RunStep(L, step, &result, &stop)) break;
   }
-  if (hold.empty()) {
-    result.notes.push_back("no held-out data: effects were accepted on the fit AIC alone");
-  }
-  result.final_fit = ToMetrics(cur_fit, model.num_params());
-  result.final_holdout = ToMetrics(cur_hold, model.num_params());
-  result.twin_after = ev.TwinSignature(fit[0], model);
-  for (int held = 0; held < 2; ++held) {
-    for (const Prepared& p : held ? hold : fit) {
-      const Residual b = ev.Eval({p}, Model{});
-      const Residual a = ev.Eval({p}, model);
-      CaseError ce;
-      ce.label = p.c->label;
-      ce.held_out = held == 1;
-      ce.measured_fault_hz = b.measured_fault_hz;
-      ce.twin_before_hz = b.twin_fault_hz;
-      ce.twin_after_hz = a.twin_fault_hz;
-      ce.error_before_pct = b.fault_frequency_error_pct;
-      ce.error_after_pct = a.fault_frequency_error_pct;
-      ce.combined_before = b.combined();
-      ce.combined_after = a.combined();
-      result.cases.push_back(ce);
-    }
-  }
-  std::string added;
-  for (EffectKind e : result.added) added += (added.empty() ? "" : ", ") + std::string(EffectName(e));
-  if (result.verdict.empty()) result.verdict = added.empty() ? "no improvement" : "";
-  if (!added.empty()) {
-    result.verdict = "improved: " + added +
-                     (result.verdict.empty() ? std::string() : "; then " + result.verdict);
-  }
+  Summarize(L, stop, &result);
   return result;
 }
 

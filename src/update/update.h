@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <iosfwd>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,15 @@ struct UpdateOptions {
   /// Keep an effect only if it explains this fraction of the held-out residual sum of squares.
   double min_holdout_improvement = 0.05;
   double min_aic_drop = 2.0;       ///< ...and lowers the fit AIC by at least this.
+  /// ...and, when > 0, takes at least this share of its fit gain (sum of squares) from the
+  /// residual groups of its own signature (EffectSpec::explains): an effect that mostly soaks
+  /// up terms no effect stands for is model mismatch, not that effect (docs/update.md §3.6).
+  /// Off by default: at 0.5 it stopped slip on an independent model where nothing was hidden,
+  /// but it also dropped the CWRU 234/235 update and two twin unbalance cases (§5.1b).
+  double min_signature_share = 0.0;
+  /// After the loop, a residual group whose RMS exceeds this many times the RMS that two
+  /// twins of the final model leave between them (and 0.3) is reported as unexplained.
+  double unexplained_factor = 3.0;
   int ranking_evaluations = 10;    ///< Simulations per candidate while ranking (1-D search).
   int refit_evaluations = 24;      ///< Simulations for the final refit of the chosen effect.
   int profile_evaluations = 6;     ///< Bisection steps per interval end.
@@ -61,6 +71,8 @@ struct Case {
   double fs_hz = 0.0;
   twin::TwinParameters declared;   ///< Geometry, declared speed and load, defect, structure.
   Family family = Family::kNone;
+  /// Where the record's speed and load came from, e.g. "speed: file; load: twin default".
+  std::string condition_source;
 };
 
 struct UpdateProblem {
@@ -87,6 +99,8 @@ struct MeasuredInput {
   std::string channel;
   ingest::FaultType fault = ingest::FaultType::kUnknown;
   std::string label;
+  /// Where recording.condition came from (reported per record), e.g. "speed: file; load: --load".
+  std::string condition_source;
 };
 
 /// Cases from inputs. Without held-out inputs, each fit record is split in halves: the first
@@ -147,13 +161,39 @@ struct CaseError {
   double twin_before_hz = 0.0, twin_after_hz = 0.0;
   double error_before_pct = 0.0, error_after_pct = 0.0;  ///< NaN when a line is not detected.
   double combined_before = 0.0, combined_after = 0.0;
+  /// The record's own operating condition, as the declared twin ran it, and its source.
+  double shaft_speed_hz = 0.0, radial_load_n = 0.0;
+  std::string condition_source;
 };
+
+/// What the update concluded. The enum is what code compares; the message is what the JSON
+/// and the report print.
+enum class VerdictKind {
+  kImproved,         ///< At least one effect was added.
+  kNoImprovement,    ///< No effect passed the acceptance checks.
+  kNotIdentifiable,  ///< The best effect could not be told apart from another (or its profile).
+  /// Nothing was added, yet residual groups stand far above the twin-vs-twin floor: a model
+  /// mismatch that no effect of the library explains (UpdateResult::unexplained).
+  kUnexplainedResidual,
+};
+/// "improved", "no improvement", "not identifiable", "unexplained residual".
+const char* VerdictName(VerdictKind kind);
+
+struct Verdict {
+  VerdictKind kind = VerdictKind::kNoImprovement;
+  /// "improved: a, b" | "no improvement" | "not identifiable: a vs b", with
+  /// "; then <why the loop stopped>" after the added effects.
+  std::string message;
+};
+std::ostream& operator<<(std::ostream& os, const Verdict& v);
 
 struct UpdateResult {
   std::vector<Step> steps;        ///< Accepted steps, then the rejected final attempt if any.
-  /// "improved: a, b" | "no improvement" | "not identifiable: a vs b" (after any accepted).
-  std::string verdict;
+  Verdict verdict;
   std::vector<EffectKind> added;
+  /// Residual groups of the final model (held-out data, else fit data) far above the noise
+  /// floor that no added effect explains, largest first (options.unexplained_factor).
+  std::vector<TermGroup> unexplained;
   Metrics initial_fit, initial_holdout, final_fit, final_holdout;
   std::vector<CaseError> cases;   ///< Every fit and held-out record.
   std::string holdout_description;

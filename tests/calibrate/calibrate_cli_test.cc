@@ -16,28 +16,15 @@
 #include "ingest/recording.h"
 #include "ingest/write_recording.h"
 #include "support/fresh_dir.h"
+#include "support/run_cli.h"
 
 namespace bt::calibrate {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CliResult {
-  int code = -1;
-  std::string out;
-};
-
-CliResult Exec(const std::string& args) {
-  const char* bin = std::getenv("BT_BIN_DIR");
-  const std::string cmd = std::string(bin ? bin : BT_BINARY_DIR "/bin") + "/" + args + " 2>&1";
-  CliResult r;
-  FILE* p = popen(cmd.c_str(), "r");
-  char buf[4096];
-  while (p && fgets(buf, sizeof buf, p)) r.out += buf;
-  const int status = p ? pclose(p) : -1;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using bt::test_support::CliResult;
+using bt::test_support::Exec;
 
 fs::path FreshDir(const std::string& name) { return bt::test_support::FreshDir("bt_calcli_", name); }
 

@@ -54,6 +54,18 @@ TEST_F(KnownTruth, FptFollowsOnset) {
   EXPECT_LE(c.fpt_time_s, spec_->onset_s + 8 * spec_->interval_s);
 }
 
+// The structure step ran on a snapshot after the FPT and left the twin map's resonator where
+// the generator had it: the run was made by this twin, so every resonance it shows is one the
+// twin already has (docs/identify.md), whether or not it stands clearly above the noise.
+TEST_F(KnownTruth, StructureStepKeepsTheGeneratorsResonator) {
+  const Calibration& c = *calibration_;
+  ASSERT_TRUE(c.structure.has_value());
+  EXPECT_FALSE(c.structure_snapshot.empty());
+  EXPECT_FALSE(c.structure_applied);
+  EXPECT_EQ(c.map.base.structure.resonator_frequency_hz,
+            twin::DefaultTwinParameters(spec_->bearing_id).structure.resonator_frequency_hz);
+}
+
 // The law fitted to d(t) recovers the true rate and the true size at the FPT within its own
 // 95% intervals.
 TEST_F(KnownTruth, LawParametersWithinTheirIntervals) {

@@ -9,17 +9,13 @@
 #include "common/atomic_file.h"
 #include "common/error.h"
 #include "common/provenance.h"
+#include "support/fresh_dir.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-fs::path TempDir(const std::string& name) {
-  fs::path d = fs::temp_directory_path() / ("bt_common_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path TempDir(const std::string& name) { return bt::test_support::FreshDir("bt_common_", name); }
 
 std::string ReadAll(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -154,6 +150,32 @@ TEST(SvgPlot, RendersSeriesAndEscapes) {
   std::size_t paths = 0;
   for (std::size_t p = svg.find("<path"); p != std::string::npos; p = svg.find("<path", p + 1)) ++paths;
   EXPECT_EQ(paths, 2u);
+}
+
+}  // namespace
+
+#include "common/validate.h"
+
+namespace {
+
+// Values in option errors read back exactly: std::to_string would print 1e-7 as 0.000000.
+TEST(Validate, FormatValueIsShortestExact) {
+  for (double v : {1e-7, 0.1, 900.0, -2.5e300, 1.0 / 3.0}) {
+    EXPECT_EQ(std::stod(bt::FormatValue(v)), v) << bt::FormatValue(v);
+  }
+  EXPECT_EQ(bt::FormatValue(1e-7), "1e-07");
+  EXPECT_EQ(bt::FormatValue(900.0), "900");
+  EXPECT_EQ(bt::FormatValue(std::nan("")), "nan");
+}
+
+TEST(Validate, RejectOptionNamesStructFieldValueAndRule) {
+  try {
+    bt::RequireOption(false, "GrowthPath", "min_width_m", 1e-7, "> 1e-6");
+    FAIL() << "expected ConfigError";
+  } catch (const bt::ConfigError& e) {
+    EXPECT_STREQ(e.what(), "GrowthPath::min_width_m = 1e-07; must be > 1e-6");
+  }
+  EXPECT_NO_THROW(bt::RequireOption(true, "GrowthPath", "min_width_m", 1e-7, "> 1e-6"));
 }
 
 }  // namespace

@@ -328,3 +328,38 @@ TEST(FitDegradationTest, NonConvergenceIsReportedNotThrown) {
 
 }  // namespace
 }  // namespace bt::fit
+
+namespace bt::fit {
+namespace {
+
+// GrowthLawOptions: a decaying curve, and pure noise around a constant, are fitted (usable with
+// the plain options) but never accepted as degradation laws; a growing law still is.
+TEST(FitDegradationTest, GrowthLawAcceptanceRefusesDecayAndNoise) {
+  const Series decay = Exponential(43, 80, 5.0, -2e-5, 0.05);
+  ASSERT_TRUE(FitDegradation(decay.t, decay.y).usable);
+  const DegradationFit refused = FitDegradation(decay.t, decay.y, GrowthLawOptions());
+  EXPECT_FALSE(refused.usable);
+  EXPECT_NE(refused.message.find("not positive"), std::string::npos) << refused.message;
+
+  const Series noise = Exponential(44, 80, 1.0, 0.0, 0.2);  // Constant plus noise.
+  const DegradationFit flat = FitDegradation(noise.t, noise.y, GrowthLawOptions());
+  EXPECT_FALSE(flat.usable) << BriefReport(flat);
+  if (flat.rate_per_s > 0) {  // Then it must be the R² floor that refused it.
+    EXPECT_LT(flat.r_squared, kMinDegradationRSquared);
+    EXPECT_NE(flat.message.find("R^2"), std::string::npos) << flat.message;
+  }
+
+  const Series grow = Exponential(45, 80, kC0, kC1, 0.02);
+  const DegradationFit accepted = FitDegradation(grow.t, grow.y, GrowthLawOptions());
+  EXPECT_TRUE(accepted.usable) << BriefReport(accepted);
+  EXPECT_GE(accepted.r_squared, kMinDegradationRSquared);
+}
+
+TEST(FitOptionsTest, RSquaredFloorMustBeAtMostOne) {
+  ExpectConfigError([](FitOptions& o) { o.min_r_squared = 1.5; }, "min_r_squared");
+  ExpectConfigError([](FitOptions& o) { o.min_r_squared = std::nan(""); }, "min_r_squared");
+  EXPECT_NO_THROW(GrowthLawOptions().Validate());
+}
+
+}  // namespace
+}  // namespace bt::fit

@@ -200,3 +200,39 @@ TEST(DetectFptTest, FixedRuleFalseAlarmRateMatchesGaussianTail) {
 
 }  // namespace
 }  // namespace bt::fit
+
+namespace bt::fit {
+namespace {
+
+// A plateau of 8 points 1 unit above the noise (σ = 0.05), back to healthy, then a real onset:
+// without the persistence check the blip is the FPT; with it the blip is counted as a
+// transient and the FPT is the real onset (both rules).
+TEST(DetectFptTest, PersistenceRejectsABlipAndKeepsTheRealOnset) {
+  std::vector<double> hi = Stationary(5, 200, 1.0, 0.05);
+  for (int i = 40; i < 48; ++i) hi[i] += 1.0;
+  for (int i = 150; i < 200; ++i) hi[i] += 1.0 + 0.02 * (i - 150);
+  for (FptRule rule : {FptRule::kAdaptive3Sigma, FptRule::kFixedBaseline}) {
+    FptOptions plain;
+    plain.rule = rule;
+    plain.baseline_points = 30;
+    const FptResult blip = DetectFpt(hi, plain);
+    ASSERT_TRUE(blip.found) << FptRuleName(rule);
+    EXPECT_EQ(blip.index, 40u) << FptRuleName(rule);
+    FptOptions persistent = PersistentFptOptions();
+    persistent.rule = rule;
+    persistent.baseline_points = 30;
+    const FptResult onset = DetectFpt(hi, persistent);
+    ASSERT_TRUE(onset.found) << FptRuleName(rule);
+    EXPECT_EQ(onset.index, 150u) << FptRuleName(rule);
+    EXPECT_GE(onset.transients, 1) << FptRuleName(rule);
+  }
+}
+
+TEST(FptOptionsTest, PersistenceFractionMustBeAFraction) {
+  ExpectConfigError([](FptOptions& o) { o.min_persistence_fraction = -0.1; }, "min_persistence_fraction");
+  ExpectConfigError([](FptOptions& o) { o.min_persistence_fraction = 1.5; }, "min_persistence_fraction");
+  EXPECT_NO_THROW(PersistentFptOptions().Validate());
+}
+
+}  // namespace
+}  // namespace bt::fit

@@ -17,6 +17,8 @@
 #include <string>
 #include <vector>
 
+#include "support/fresh_dir.h"
+
 extern char** environ;
 
 namespace bt::hardening {
@@ -24,27 +26,9 @@ namespace bt::hardening {
 namespace fs = std::filesystem;
 
 /// A fresh folder under the temp folder, named after the test, removed at the end.
-class TempDir {
+class TempDir : public test_support::TempDir {
  public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::string name = "bt_hardening_" + std::to_string(::getpid()) + "_" +
-                       (info ? std::string(info->test_suite_name()) + "_" + info->name() : "x");
-    for (auto& c : name)
-      if (c == '/') c = '_';
-    path_ = fs::temp_directory_path() / name;
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  const fs::path& path() const { return path_; }
-  fs::path operator/(const std::string& name) const { return path_ / name; }
-
- private:
-  fs::path path_;
+  TempDir() : test_support::TempDir("bt_hardening_") {}
 };
 
 inline void WriteBytes(const fs::path& path, const std::string& bytes) {

@@ -4,3 +4,4 @@ bt_test(ingest_bad_input_test SOURCES bad_input_test.cc DEPS bt_ingest PkgConfig
 bt_test(ingest_write_test SOURCES write_recording_test.cc DEPS bt_ingest)
 bt_test(ingest_catalog_test SOURCES catalog_test.cc DEPS bt_ingest)
 bt_test(ingest_real_data_test SOURCES real_data_test.cc DEPS bt_ingest LABEL real_data)
+bt_test(ingest_csv_number_test SOURCES csv_number_test.cc DEPS bt_ingest)

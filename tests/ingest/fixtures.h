@@ -15,27 +15,14 @@
 #include <vector>
 
 #include "common/error.h"
+#include "support/fresh_dir.h"
 
 namespace bt::ingest::testing {
 
 /// A fresh folder under the system temp folder, removed at the end of the test.
-class TempDir {
+class TempDir : public test_support::TempDir {
  public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::string name = "bt_ingest_" + std::to_string(::getpid()) + "_" +
-                       (info ? std::string(info->test_suite_name()) + "_" + info->name() : "x");
-    for (auto& c : name) if (c == '/') c = '_';
-    path_ = std::filesystem::temp_directory_path() / name;
-    std::filesystem::remove_all(path_);
-    std::filesystem::create_directories(path_);
-  }
-  ~TempDir() { std::error_code ec; std::filesystem::remove_all(path_, ec); }
-  const std::filesystem::path& path() const { return path_; }
-  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
-
- private:
-  std::filesystem::path path_;
+  TempDir() : test_support::TempDir("bt_ingest_") {}
 };
 
 inline void WriteText(const std::filesystem::path& path, const std::string& bytes) {

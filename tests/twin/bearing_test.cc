@@ -1,7 +1,10 @@
 // Geometry-derived bearing quantities against the values tabulated in physics.md §4.4–4.6.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "common/error.h"
 #include "twin/components/bearing.h"
@@ -80,6 +83,71 @@ TEST(Bearing, RectangularProfileRootsMarkEdges) {
   EXPECT_GT(std::abs(g[0]), 1e-3);
   p.defect.profile = DefectProfile::kSmooth;
   EXPECT_EQ(Bearing(p, 0, 1).num_roots(), 0);
+}
+
+// Harris's radial integral J_r(ε) = (1/2π)∫ [1 − (1 − cos ψ)/(2ε)]^1.5 cos ψ dψ over the load
+// zone, by Simpson's rule; ε = 0.5 (zero clearance) gives Stribeck's 1/J_r ≈ 4.37.
+double HarrisJr(double eps) {
+  const double half = std::acos(std::max(-1.0, 1 - 2 * eps));
+  const int n = 2000;
+  auto f = [&](double psi) {
+    const double base = std::max(0.0, 1 - (1 - std::cos(psi)) / (2 * eps));
+    return std::pow(base, 1.5) * std::cos(psi);
+  };
+  double sum = f(-half) + f(half);
+  for (int i = 1; i < n; ++i) sum += (i % 2 ? 4 : 2) * f(-half + 2 * half * i / n);
+  return sum * (2 * half / n) / 3 / (2 * M_PI);
+}
+
+// docs/model.md "Load path": at static equilibrium the balls carry the declared radial load,
+// centred at 6 o'clock, with Harris's zero-clearance distribution; zero load leaves them idle.
+TEST(Bearing, StaticBallLoadsCarryTheDeclaredLoad) {
+  const double jr = HarrisJr(0.5);
+  EXPECT_NEAR(1 / jr, 4.37, 0.01);
+  for (const char* id : {"6205", "6203"}) {
+    for (double load : {0.0, 200.0, 900.0, 5000.0, 11000.0}) {
+      SCOPED_TRACE(std::string(id) + " at " + std::to_string(load) + " N");
+      TwinParameters p = DefaultTwinParameters(id);
+      p.operating.radial_load_n = load;
+      p.operating.bearing_carries_load = true;
+      p.effects.slip_std_fraction = 0;  // The ideal ball set of the closed form.
+      const Bearing b(p, 0, 1);
+      const double f = p.operating.shaft_speed_hz;
+      const double* in[2] = {&f, &load};
+      double x[Bearing::kNumStates];
+      b.CalcInitialState(in, x);
+      const int n = p.geometry.num_balls;
+      std::vector<double> phi(n), q(n);
+      b.BallLoads(x, phi.data(), q.data());
+      double fx = 0, fy = 0, qmax = 0, wsum = 0, wphi = 0;
+      for (int j = 0; j < n; ++j) {
+        fx += q[j] * std::cos(phi[j]);
+        fy += q[j] * std::sin(phi[j]);
+        qmax = std::max(qmax, q[j]);
+        const double a = phi[j] < 0 ? phi[j] + 2 * M_PI : phi[j];
+        wsum += q[j];
+        wphi += q[j] * a;
+      }
+      if (load == 0) {
+        EXPECT_EQ(qmax, 0);
+        continue;
+      }
+      EXPECT_NEAR(-fy, load, 0.01 * load);
+      EXPECT_NEAR(fx, 0, 0.01 * load);
+      // Load zone: centred on 6 o'clock within half a ball spacing, lower half only.
+      EXPECT_NEAR(wphi / wsum, 1.5 * M_PI, M_PI / n);
+      const double q_harris = load / (n * jr * std::cos(p.geometry.contact_angle_rad));
+      EXPECT_NEAR(qmax, q_harris, 0.1 * q_harris);
+      for (int j = 0; j < n; ++j) {
+        const double psi = phi[j] - 1.5 * M_PI;
+        const double base = std::max(0.0, 1 - (1 - std::cos(psi)) / (2 * 0.5));
+        EXPECT_NEAR(q[j], q_harris * std::pow(base, 1.5), 0.1 * q_harris) << "ball " << j;
+        if (q[j] > 1e-3 * qmax) {
+          EXPECT_LT(std::sin(phi[j]), 0.05) << "ball " << j;
+        }
+      }
+    }
+  }
 }
 
 }  // namespace

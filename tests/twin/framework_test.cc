@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "common/error.h"
 #include "twin/components/accelerometer.h"
@@ -111,6 +113,63 @@ TEST(DiagramBuilder, RejectsSampledIntoContinuousAndDoubleWiring) {
   EXPECT_THROW(b.Connect(foreign.out(), lag.in()), ConfigError);
 }
 
+// y = u, stateless: two of them wired in a ring form an algebraic loop.
+class PassThrough final : public Component {
+ public:
+  explicit PassThrough(const std::string& name) : Component(name) {
+    in_ = &DeclareInputPort("u", 1, PortRate::kContinuous);
+    y_ = &DeclareOutputPort("y", 1, PortRate::kContinuous);
+  }
+  const InputPort& in() const { return *in_; }
+  const OutputPort& y() const { return *y_; }
+  void CalcContinuous(double, const double*, const double* const* in, double* const* o,
+                      double*) const override {
+    o[0][0] = in[0][0];
+  }
+
+ private:
+  const InputPort* in_;
+  const OutputPort* y_;
+};
+
+// The loop error names every component of the cycle, in wiring order, not just one of them.
+TEST(DiagramBuilder, AlgebraicLoopErrorNamesTheWholeCycle) {
+  DiagramBuilder b;
+  auto& lag = b.Add<Lag>();
+  auto& first = b.Add<PassThrough>("first");
+  auto& second = b.Add<PassThrough>("second");
+  auto& third = b.Add<PassThrough>("third");
+  b.Connect(first.y(), second.in());
+  b.Connect(second.y(), third.in());
+  b.Connect(third.y(), first.in());
+  b.Connect(third.y(), lag.in());  // Outside the cycle: must not appear in it.
+  try {
+    b.Build();
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("'first' -> 'second' -> 'third' -> 'first'"), std::string::npos) << what;
+    EXPECT_EQ(what.find("lag"), std::string::npos) << what;
+  }
+}
+
+// A builder hands its components to the first diagram; building again is an error, not an
+// empty diagram.
+TEST(DiagramBuilder, BuildingTwiceIsAnError) {
+  DiagramBuilder b;
+  auto& lag = b.Add<Lag>();
+  auto& ramp = b.Add<Ramp>();
+  b.Connect(ramp.out(), lag.in());
+  auto d = b.Build();
+  EXPECT_EQ(d->num_states(), 1);
+  try {
+    b.Build();
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("called twice"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Component, UnknownPortNamesListTheKnownOnes) {
   auto p = Params();
   Bearing bearing(p, 1, 10.0);
@@ -123,10 +182,11 @@ TEST(Component, UnknownPortNamesListTheKnownOnes) {
   }
 }
 
-// The bearing starts in static equilibrium: at rest, every acceleration is ~0, and the
-// springs to ground carry the whole weight plus load (vertical force balance).
-TEST(Bearing, StartsInStaticEquilibrium) {
-  auto p = Params();
+// The state x and its derivative x' at the initial state of motor -> bearing <- load.
+struct AtRest {
+  std::vector<double> x, xd;
+};
+AtRest BearingAtRest(const TwinParameters& p) {
   DiagramBuilder b;
   auto& motor = b.Add<MotorShaft>(p.operating, p.effects);
   auto& load = b.Add<HydraulicLoad>(p.operating.radial_load_n, 0.0);
@@ -134,9 +194,20 @@ TEST(Bearing, StartsInStaticEquilibrium) {
   b.Connect(motor.shaft_speed_output(), bearing.shaft_speed_input());
   b.Connect(load.radial_load_output(), bearing.radial_load_input());
   auto d = b.Build();
-  std::vector<double> x(d->num_states()), xd(d->num_states());
-  d->InitialState(x.data());
-  d->Derivatives(0, x.data(), xd.data());
+  AtRest r{std::vector<double>(d->num_states()), std::vector<double>(d->num_states())};
+  d->InitialState(r.x.data());
+  d->Derivatives(0, r.x.data(), r.xd.data());
+  return r;
+}
+
+// The bearing starts in static equilibrium: at rest, every acceleration is ~0, and the
+// springs to ground carry the whole weight plus load (vertical force balance). The seed's
+// reading of the load (the default): a force on the shaft, shared by K_s and the bearing.
+TEST(Bearing, StartsInStaticEquilibrium) {
+  auto p = Params();
+  const AtRest r = BearingAtRest(p);
+  const std::vector<double>& x = r.x;
+  const std::vector<double>& xd = r.xd;
   for (int i = 5; i < 10; ++i) EXPECT_LT(std::abs(xd[i]), 1e-6) << i;
   const auto& s = p.structure;
   const double g = s.gravity_m_per_s2;
@@ -145,6 +216,31 @@ TEST(Bearing, StartsInStaticEquilibrium) {
                                                     s.resonator_mass_kg) * g;
   EXPECT_NEAR(-support, total, 1e-6 * total);
   EXPECT_DOUBLE_EQ(xd[10], 2 * M_PI * p.operating.shaft_speed_hz);
+}
+
+// The bearing starts in static equilibrium: at rest, every acceleration is ~0, and the
+// pedestal's spring to ground carries the bearing load plus the weight of pedestal and
+// resonator (docs/model.md "Load path": the shaft supports carry only the shaft). Exactly for
+// the ideal ball set; with slip, whose offsets move the balls off the set the supports'
+// reference was solved for, within 1 % of the load.
+TEST(Bearing, StartsInStaticEquilibriumWithTheBearingCarryingTheLoad) {
+  for (double slip : {0.0, 0.01}) {
+    SCOPED_TRACE("slip " + std::to_string(slip));
+    auto p = Params();
+    p.operating.bearing_carries_load = true;
+    p.effects.slip_std_fraction = slip;
+    const AtRest r = BearingAtRest(p);
+    const std::vector<double>& x = r.x;
+    const std::vector<double>& xd = r.xd;
+    for (int i = 5; i < 10; ++i) EXPECT_LT(std::abs(xd[i]), 1e-6) << i;
+    const auto& s = p.structure;
+    const double g = s.gravity_m_per_s2;
+    const double support = s.pedestal_stiffness_n_per_m * x[3];
+    const double weights = (s.pedestal_mass_kg + s.resonator_mass_kg) * g;
+    const double load_n = p.operating.radial_load_n;
+    EXPECT_NEAR(-support, load_n + weights, (slip == 0 ? 1e-6 : 1e-2) * load_n);
+    EXPECT_DOUBLE_EQ(xd[10], 2 * M_PI * p.operating.shaft_speed_hz);
+  }
 }
 
 }  // namespace

@@ -78,6 +78,27 @@ TEST(PaperReproduction, OuterRaceSettlesThenImpactsAtBpfo) {
   EXPECT_GT(signal::ComputeTimeStats(Tail(r, "vertical", 2.0)).kurtosis, 3.5);
 }
 
+// Relative offset of the twin's envelope fault line (3 s at 12 kHz, sub-bin peak, SNR > 10)
+// from the kinematic BPFO or BPFI of `p`, with Randall & Antoni's random slip (1 % of the ball
+// spacing: successive impacts jitter by 1.4 %).
+double LineOffsetFromKinematics(TwinParameters p) {
+  p.effects.slip_std_fraction = 0.01;
+  SimOptions o;
+  o.duration_s = 3;
+  o.discard_s = 0.2;
+  o.fs_hz = 12000;
+  o.seed = 11;
+  const auto r = Simulate(p, o);
+  const FaultOrders ord = TwinFaultOrders(p);
+  const double theory =
+      (p.defect.location == DefectLocation::kOuterRace ? ord.bpfo : ord.bpfi) *
+      p.operating.shaft_speed_hz;
+  const auto env = Envelope(Tail(r, "vertical", 0), o.fs_hz);
+  const auto peak = signal::FindPeak(env, theory, 1.0);
+  EXPECT_GT(peak.snr, 10.0);
+  return (peak.frequency_hz - theory) / theory;
+}
+
 // 3. The paper's §5.2 table for the 6203 at 1500 rpm, our twin beside it.
 TEST(PaperReproduction, FaultFrequencyTable) {
   // Arithmetic check of the paper's own error rates (physics.md §8.2).
@@ -94,23 +115,28 @@ TEST(PaperReproduction, FaultFrequencyTable) {
     TwinParameters p = DefaultTwinParameters("6203");
     p.operating.shaft_speed_hz = 25.0;
     p.defect.location = loc;
-    SimOptions o;
-    o.duration_s = 3;
-    o.discard_s = 0.2;
-    o.fs_hz = 12000;
-    o.seed = 11;
-    const auto r = Simulate(p, o);
-    const FaultOrders ord = TwinFaultOrders(p);
     const bool outer = loc == DefectLocation::kOuterRace;
+    const double err = LineOffsetFromKinematics(p);
+    const FaultOrders ord = TwinFaultOrders(p);
     const double theory = (outer ? ord.bpfo : ord.bpfi) * 25.0;
-    const auto env = Envelope(Tail(r, "vertical", 0), o.fs_hz);
-    const auto peak = signal::FindPeak(env, theory, 1.0);
-    const double err = std::abs(peak.frequency_hz - theory) / theory;
     std::printf("%-6s %10.2f %10.2f %10.2f %9.3f | %10.4f %10.4f %9.4f\n",
                 outer ? "outer" : "inner", outer ? 76.35 : 123.64, outer ? 76.67 : 123.3,
-                outer ? 76.5 : 123.3, outer ? 0.419 : 0.276, theory, peak.frequency_hz, err * 100);
-    EXPECT_GT(peak.snr, 10.0);
-    EXPECT_LT(err, 0.0005);  // Spec: within 0.05 % of theory with sub-bin estimation.
+                outer ? 76.5 : 123.3, outer ? 0.419 : 0.276, theory, theory * (1 + err),
+                err * 100);
+    EXPECT_LT(std::abs(err), 0.0005);  // Spec: within 0.05 % of theory with sub-bin estimation.
+  }
+  // The 6205 (CWRU) at its default 1750 rpm, for docs/model.md "Slip as default physics".
+  for (DefectLocation loc : {DefectLocation::kOuterRace, DefectLocation::kInnerRace}) {
+    TwinParameters p = DefaultTwinParameters("6205");
+    p.defect.location = loc;
+    const FaultOrders ord = TwinFaultOrders(p);
+    const double theory = (loc == DefectLocation::kOuterRace ? ord.bpfo : ord.bpfi) *
+                          p.operating.shaft_speed_hz;
+    const double err = LineOffsetFromKinematics(p);
+    std::printf("6205 %-6s theory %.4f Hz, twin %.4f Hz, err %.4f %%\n",
+                loc == DefectLocation::kOuterRace ? "outer" : "inner", theory,
+                theory * (1 + err), err * 100);
+    EXPECT_LT(std::abs(err), 0.0005);
   }
 }
 

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "support/fresh_dir.h"
 #include "twin/twin_parameters_json.h"
 
 namespace bt::twin {
@@ -24,12 +25,7 @@ int RunSimulate(const std::string& args) {
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
 
-fs::path TempDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("bt_twin_cli_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path TempDir(const std::string& name) { return bt::test_support::FreshDir("bt_twin_cli_", name); }
 
 TEST(SimulateCli, WritesCsvMatAndSidecar) {
   const fs::path d = TempDir("ok");

@@ -127,6 +127,21 @@ TEST_F(TwinAgreement, EnvelopeSpectrumFaultLinesAgree) {
   }
 }
 
+// Issue 11's twin (the bearing carries the load, extended profile, 3 kHz resonator: M = 2)
+// keeps the fast RMS within 2% of the tight reference.
+TEST(TwinAgreementIssue11, FastRmsMatchesTightReference) {
+  TwinParameters p = OuterRace6205(DefectProfile::kExtended);
+  p.operating.bearing_carries_load = true;
+  p.structure.resonator_frequency_hz = 3000;
+  const SimulationResult fast = RunTwin(p, IntegratorKind::kFast, 1e-4);
+  const SimulationResult ref = RunTwin(p, IntegratorKind::kReference, 1e-6);
+  for (const char* channel : {"vertical", "horizontal"}) {
+    const double f = Rms(fast.recording, channel), r = Rms(ref.recording, channel);
+    ASSERT_GT(r, 0.0) << channel;
+    EXPECT_LT(std::abs(f - r) / r, 0.02) << channel << ": fast " << f << " g, ref " << r << " g";
+  }
+}
+
 // With the rectangular profile the defect edges are root functions: the reference restarts at
 // every edge crossing, i.e. twice per ball pass, 2·BPFO times per simulated second.
 TEST(TwinRectangularDefect, ReferenceRestartsAtEveryDefectEdge) {

@@ -2,14 +2,17 @@ bt_test(update_test SOURCES residual_test.cc DEPS bt_update LABEL update)
 
 # Undeclared effects in twin data: about 2.5 min on one core (Release).
 bt_test(update_hidden_effects_test SOURCES hidden_effects_test.cc DEPS bt_update
-        LABEL update)
+        LABEL update TIMEOUT 300)
 
 # Real records (skipped when the data root or a file is missing): late-life XJTU-SY and FEMTO
 # snapshots, and the CWRU table (five updates on 10 s records, about 6 min on one core;
 # slow_sanitize: left out of the ASan/UBSan run, docs/reliability.md).
 bt_test(update_real_data_test SOURCES real_data_test.cc DEPS bt_update LABEL data)
 bt_test(update_cwru_test SOURCES cwru_update_test.cc DEPS bt_update
-        LABEL slow_sanitize)
+        LABEL slow_sanitize TIMEOUT 1500)
+
+# UpdateJob: each record at its own condition (the CWRU case is skipped without the data).
+bt_test(update_job_test SOURCES job_test.cc DEPS bt_update LABEL update)
 
 bt_test(update_cli_test SOURCES cli_test.cc LABEL cli)
 if(TARGET update)
@@ -17,7 +20,15 @@ if(TARGET update)
 endif()
 
 # calibrate --close-loop: a calibrated twin-generated run with an undeclared 50 Hz line.
-bt_test(update_close_loop_test SOURCES close_loop_test.cc DEPS bt_update LABEL update)
+bt_test(update_close_loop_test SOURCES close_loop_test.cc DEPS bt_update LABEL update
+        TIMEOUT 300)
 if(TARGET calibrate)
   add_dependencies(update_close_loop_test calibrate)
 endif()
+
+# The independent impulse-model generator (issue 12) and the undeclared-effect cases on it.
+# The cases are DISABLED_ known failures (docs/update.md §5.1); each is one seed, about 7 s of
+# CPU in Release (slow_sanitize: left out of the ASan/UBSan run).
+bt_test(update_impulse_model_test SOURCES impulse_model_test.cc impulse_model.cc LABEL update)
+bt_test(update_independent_effects_test
+        SOURCES independent_effects_test.cc impulse_model.cc DEPS bt_update LABEL slow_sanitize)

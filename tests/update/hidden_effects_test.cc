@@ -90,7 +90,7 @@ void ExpectResidualCut(const UpdateResult& r) {
 TEST(HiddenEffectsTest, NothingHiddenAddsNothing) {
   const UpdateResult r = RunHidden(Declared(), [](twin::TwinParameters*) {});
   EXPECT_TRUE(r.added.empty()) << r.verdict;
-  EXPECT_EQ(r.verdict, "no improvement");
+  EXPECT_EQ(r.verdict.kind, VerdictKind::kNoImprovement) << r.verdict;
 }
 
 // Speed 0.5% above nominal: every shaft-locked line scales; the 1× line pins the ratio.

@@ -70,7 +70,7 @@ TEST(LateLifeUpdateTest, FemtoBearing1_2LateSnapshot) {
   o.twin_duration_s = 0.5;
   const UpdateResult r = RunUpdate(MakeProblem({in}, {}), o, Progress(true));
   std::printf("%s\n", MarkdownTable(r).c_str());
-  EXPECT_FALSE(r.verdict.empty());
+  EXPECT_FALSE(r.verdict.message.empty());
   EXPECT_LE(r.final_fit.combined, r.initial_fit.combined + 1e-12);
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 
 #include "common/error.h"
@@ -34,6 +35,69 @@ bool IsBlank(char c) { return c == ' ' || c == '\t'; }
 // separator (a 1 GB line of commas asks for 16 GB), so it is refused first.
 constexpr std::size_t kMaxLineBytes = std::size_t{1} << 16;
 
+// Clinger's fast path, the one that fast_float (behind std::from_chars) also takes first: a
+// decimal whose digits form an integer m <= 2^53 and whose power of ten e has |e| <= 22 is
+// m·10^e (or m/10^-e) in one correctly rounded IEEE operation on two exact doubles, so the result
+// equals std::from_chars' bit for bit. Most cells of the supported formats take this path and
+// skip from_chars' general machinery. Anything else (more digits, inf/nan, a bare sign, a
+// dangling exponent) returns nullptr and goes the from_chars way.
+[[gnu::always_inline]] inline const char* ParseSimpleDecimal(const char* p, const char* end,
+                                                            double* value) {
+  static constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                      1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+                                      1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+  constexpr std::uint64_t kMaxExactMantissa = std::uint64_t{1} << 53;
+  bool negative = false;
+  if (p < end && (*p == '-' || *p == '+')) {
+    negative = *p == '-';
+    ++p;
+  }
+  std::uint64_t m = 0;
+  int significant = 0;  // Digits of m after its leading zeros; 19 always fit in 64 bits.
+  int exp10 = 0;
+  bool any_digit = false;
+  auto take = [&](char c) {
+    m = m * 10 + static_cast<unsigned>(c - '0');
+    if (m != 0) ++significant;
+    any_digit = true;
+    return significant <= 19;
+  };
+  for (; p < end && static_cast<unsigned>(*p - '0') < 10; ++p) {
+    if (!take(*p)) return nullptr;
+  }
+  if (p < end && *p == '.') {
+    for (++p; p < end && static_cast<unsigned>(*p - '0') < 10; ++p) {
+      if (!take(*p)) return nullptr;
+      --exp10;
+    }
+  }
+  if (!any_digit) return nullptr;
+  if (p < end && (*p == 'e' || *p == 'E')) {
+    const char* q = p + 1;
+    bool exp_negative = false;
+    if (q < end && (*q == '-' || *q == '+')) {
+      exp_negative = *q == '-';
+      ++q;
+    }
+    int e = 0, exp_digits = 0;
+    for (; q < end && static_cast<unsigned>(*q - '0') < 10; ++q) {
+      if (++exp_digits > 4) return nullptr;
+      e = e * 10 + (*q - '0');
+    }
+    if (exp_digits == 0) return nullptr;
+    exp10 += exp_negative ? -e : e;
+    p = q;
+  }
+  double v = 0.0;
+  if (m != 0) {
+    if (m > kMaxExactMantissa || exp10 < -22 || exp10 > 22) return nullptr;
+    v = static_cast<double>(m);
+    v = exp10 < 0 ? v / kPow10[-exp10] : v * kPow10[exp10];
+  }
+  *value = negative ? -v : v;
+  return p;
+}
+
 // Cursor over one line; `sep` == 0 means whitespace-separated.
 struct LineParser {
   const char* p;
@@ -44,9 +108,21 @@ struct LineParser {
     while (p < end && IsBlank(*p) && *p != sep) ++p;
   }
   // Parses one cell; on failure returns false with `cell` set to the offending text.
-  bool Next(double* value, std::string_view* cell) {
+  [[gnu::always_inline]] bool Next(double* value, std::string_view* cell) {
     SkipBlanks();
     const char* start = p;
+    // Fast path: a simple decimal followed by the end of its cell.
+    if (const char* after = ParseSimpleDecimal(p, end, value)) {
+      const char* q = after;
+      if (sep != 0) {
+        while (q < end && IsBlank(*q) && *q != sep) ++q;
+      }
+      if (q == end || (sep != 0 ? *q == sep : IsBlank(*q))) {
+        *cell = std::string_view(start, after - start);
+        p = q;
+        return true;
+      }
+    }
     const char* cell_end = p;
     while (cell_end < end && (sep != 0 ? *cell_end != sep : !IsBlank(*cell_end))) ++cell_end;
     const char* trimmed = cell_end;

@@ -10,8 +10,10 @@
 namespace bt::twin {
 
 /// Equations (physics.md §4.2; y up, gravity −m·g on every mass, F = radial load downwards):
-///   m_s x_s'' + R_s x_s' + K_s x_s + f_x = F_ux
-///   m_s y_s'' + R_s y_s' + K_s y_s + f_y = −F·(1 + m·cos θ_s) − m_s g + F_uy
+///   m_s x_s'' + R_s x_s' + K_s (x_s − x_ref(F_b)) + f_x = F_ux
+///   m_s y_s'' + R_s y_s' + K_s (y_s − y_ref(F_b)) + f_y = −F_b − m_s g + F_uy,
+///   F_b = F·(1 + m·cos θ_s): the load the bearing carries; (x_ref, y_ref) makes the shaft
+///   supports carry the shaft's weight and none of F_b at quasi-static equilibrium
 ///   m_p x_p'' + R_p x_p' + K_p x_p − f_x = 0
 ///   m_p y_p'' + (R_p+R_r) y_p' + (K_p+K_r) y_p − R_r y_r' − K_r y_r − f_y = −m_p g
 ///   m_r y_r'' + R_r (y_r' − y_p') + K_r (y_r − y_p) = −m_r g
@@ -54,6 +56,9 @@ class Bearing final : public Component {
   double ball_depth_outer_m() const { return ball_depth_o_; }
   double ball_depth_inner_m() const { return ball_depth_i_; }
   double ball_stiffness() const { return kb_; }
+  /// Angle [rad] and contact load Q_j [N] of every ball (num_balls entries each) at state x,
+  /// with slip and defect: the static load distribution when x is the initial state.
+  void BallLoads(const double* x, double* angle_rad, double* load_n) const;
   double cage_ratio() const { return cage_ratio_; }  ///< (1 − r)/2: cage turns per shaft turn.
   double spin_ratio() const { return spin_ratio_; }  ///< (D/2d)(1 − r²): ball spins per turn.
 
@@ -70,6 +75,9 @@ class Bearing final : public Component {
   void Accelerations(double shaft_speed_hz, double load_n, const double* x, double* xdot) const;
   double Profile(double s) const;  // Defect shape in [0, 1] for s in [0, 1).
   double SlipOffset(int ball, double cage_revolutions) const;
+  // Calls visit(j, cos φ_j, sin φ_j, δ_j) for every ball at state x (defect and slip included).
+  template <class Visit>
+  void ForEachBall(const double* x, Visit&& visit) const;
 
   // Structure.
   const double ms_, ks_, rs_, mp_, kp_, rp_, mr_, kr_, rr_, g_;
@@ -88,6 +96,17 @@ class Bearing final : public Component {
   // Effects.
   const double unbalance_kg_m_, misalignment_n_, load_modulation_;
   const double slip_std_rad_;
+  // Load path: the declared bearing load, the unit direction and Hertz part of the static
+  // contact deflection under it, and the shaft supports' reference position (cached for it).
+  const bool bearing_carries_load_;  // Else the seed's reading (K_s about the origin).
+  const double nominal_load_n_;
+  double contact_dir_x_ = 0, contact_dir_y_ = -1, contact_delta0_ = 0;
+  double ref_x0_ = 0, ref_y0_ = 0;
+  void SolveStaticContact();
+  void ShaftReferenceAt(double load_n, double* rx, double* ry) const;
+  void ShaftReference(double load_n, double* rx, double* ry) const;
+  // Extended profile in units of the width: ball radius, strike point, exit length, depth.
+  double ext_radius_ = 0, ext_strike_ = 0, ext_exit_len_ = 0, ext_depth_ = 0;
   std::vector<double> slip_table_;  // [revolution][ball], radians; fixed after construction.
   int slip_revolutions_ = 0;
   int num_roots_ = 0;

@@ -17,6 +17,38 @@ std::string PortName(const OutputPort& p) { return p.owner().name() + "." + p.na
 // ---------------------------------------------------------------------------------------------
 // DiagramBuilder
 
+std::string DiagramBuilder::DescribeLoop(const std::vector<const Component*>& pending,
+                                         bool sampled) const {
+  // Every pending component waits on another pending one (of its own kind, or on itself through
+  // a non-derivative output), so following "waits on" from any of them must revisit one: the
+  // revisited stretch is the cycle.
+  auto waits_on = [&](const Component* c) -> const Component* {
+    for (int i = 0; i < c->num_input_ports(); ++i) {
+      const OutputPort* src = connections_.at(&c->input_port(i));
+      const Component* owner = &src->owner();
+      if (owner == c && src->derivative_offset() < 0) return c;
+      if (owner != c && owner->is_sampled() == sampled &&
+          std::find(pending.begin(), pending.end(), owner) != pending.end()) {
+        return owner;
+      }
+    }
+    return nullptr;
+  };
+  std::vector<const Component*> path;
+  const Component* c = pending.front();
+  while (c != nullptr && std::find(path.begin(), path.end(), c) == path.end()) {
+    path.push_back(c);
+    c = waits_on(c);
+  }
+  BT_DEMAND(c != nullptr);
+  // "Waits on" runs against the data flow: print the cycle reversed, in wiring order.
+  std::vector<const Component*> cycle(std::find(path.begin(), path.end(), c), path.end());
+  std::reverse(cycle.begin(), cycle.end());
+  std::string text;
+  for (const Component* member : cycle) text += "'" + member->name() + "' -> ";
+  return text + "'" + cycle.front()->name() + "'";
+}
+
 bool DiagramBuilder::Owns(const Component& c) const {
   return std::any_of(components_.begin(), components_.end(),
                      [&](const auto& p) { return p.get() == &c; });
@@ -43,6 +75,12 @@ void DiagramBuilder::Connect(const OutputPort& from, const InputPort& to) {
 }
 
 std::unique_ptr<Diagram> DiagramBuilder::Build() {
+  // The first Build() hands the components to its diagram; a second one would silently return
+  // an empty diagram that integrates nothing.
+  if (built_) {
+    throw ConfigError("DiagramBuilder::Build: called twice; the first diagram owns the "
+                      "components (use a new builder for a second diagram)");
+  }
   for (const auto& c : components_) {
     for (int i = 0; i < c->num_input_ports(); ++i) {
       if (!connections_.count(&c->input_port(i))) {
@@ -101,8 +139,7 @@ std::unique_ptr<Diagram> DiagramBuilder::Build() {
         }
       }
       if (!progressed) {
-        throw ConfigError("DiagramBuilder::Build: algebraic loop through component '" +
-                          pending.front()->name() + "'");
+        throw ConfigError("DiagramBuilder::Build: algebraic loop " + DescribeLoop(pending, sampled));
       }
     }
     return result;
@@ -160,6 +197,7 @@ std::unique_ptr<Diagram> DiagramBuilder::Build() {
   d->components_ = std::move(components_);
   components_.clear();
   connections_.clear();
+  built_ = true;
   return d;
 }
 

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <map>
+#include <string>
 #include <memory>
 #include <utility>
 #include <vector>
@@ -101,11 +102,16 @@ class DiagramBuilder {
   /// differ, a sampled output would feed a continuous input, or the input is already wired.
   void Connect(const OutputPort& from, const InputPort& to);
 
-  /// Throws ConfigError naming the first unconnected input, or an algebraic loop.
+  /// Throws ConfigError naming the first unconnected input, or every component of an
+  /// algebraic loop in order. The builder hands its components to the diagram: a second
+  /// Build() throws ConfigError.
   std::unique_ptr<Diagram> Build();
 
  private:
   bool Owns(const Component& c) const;
+  /// "'a' -> 'b' -> 'a'": the cycle among the components the topological sort could not place.
+  std::string DescribeLoop(const std::vector<const Component*>& pending, bool sampled) const;
+  bool built_ = false;
   std::vector<std::unique_ptr<Component>> components_;
   std::map<const InputPort*, const OutputPort*> connections_;
 };

@@ -1,0 +1,28 @@
+// The flags every fleet-capable CLI shares (docs/fleet.md), and a main() wrapper for bodies
+// that return their own exit code (a fleet run exits non-zero when a row failed).
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+
+#include "common/app_main.h"
+#include "fleet/fleet.h"
+
+namespace bt::app {
+
+/// --jobs and --force; the command adds its own source flag (--manifest, --grid) and out folder.
+inline void AddFleetFlags(CLI::App& app, bt::fleet::FleetOptions& options) {
+  app.add_option("--jobs", options.jobs, "Rows run at once (default: every core; under mpirun: docs/fleet.md)")
+      ->check(CLI::Range(1, 4096));
+  app.add_flag("--force", options.force, "Redo rows whose outputs are up to date");
+}
+
+/// RunMain for a body that returns the exit code.
+inline int RunFleetMain(const char* tool, const std::function<int()>& body) {
+  int rc = 0;
+  const int error = RunMain(tool, [&] { rc = body(); });
+  return error != 0 ? error : rc;
+}
+
+}  // namespace bt::app

@@ -1,0 +1,1 @@
+bt_test(identify_test SOURCES identify_test.cc DEPS bt_identify LABEL identify)
