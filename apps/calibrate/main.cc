@@ -51,6 +51,7 @@ int main(int argc, char** argv) {
   app.add_option("--out-dir", fleet.fleet.out_dir, "Output folder of a --manifest run: DIR/<id>/, summaries")
       ->needs("--manifest");
   bt::app::AddFleetFlags(app, fleet.fleet);
+  bt::app::DescribeSingleRunJobs(app, "Twin-map sizes simulated");
   BT_CLI_PARSE(app, argc, argv);
   bt::app::KeepLargeBuffersOutOfHeap();
   if (!dataset.empty()) {
@@ -72,7 +73,9 @@ int main(int argc, char** argv) {
       throw bt::ConfigError("--close-loop-json and --close-loop-report need --close-loop");
     });
   }
+  job.options.twin_map.jobs = fleet.fleet.jobs;
   if (!fleet.manifest.empty()) {
+    job.options.twin_map.jobs = 1;  // The rows give the parallelism.
     fleet.base = job;
     fleet.fleet.quiet = job.quiet;
     fleet.fleet.command_line = job.command_line;

@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include <functional>
+#include <string>
 
 #include "common/app_main.h"
 #include "fleet/fleet.h"
@@ -16,6 +17,14 @@ inline void AddFleetFlags(CLI::App& app, bt::fleet::FleetOptions& options) {
   app.add_option("--jobs", options.jobs, "Rows run at once (default: every core; under mpirun: docs/fleet.md)")
       ->check(CLI::Range(1, 4096));
   app.add_flag("--force", options.force, "Redo rows whose outputs are up to date");
+}
+
+/// For a command whose single run also has parallel work: --jobs then sets its threads, and
+/// with --manifest the rows (each row's own work on one thread, so that N rows hold N cores).
+inline void DescribeSingleRunJobs(CLI::App& app, const std::string& single_run_work) {
+  app.get_option("--jobs")->description(
+      single_run_work + " at once (default: every core; the output does not change); with "
+      "--manifest: rows at once, each on one thread (docs/fleet.md)");
 }
 
 /// RunMain for a body that returns the exit code.

@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
   app.add_option("--out-dir", fleet.fleet.out_dir, "Output folder of a --manifest run: DIR/<id>/, summaries")
       ->needs("--manifest");
   bt::app::AddFleetFlags(app, fleet.fleet);
+  bt::app::DescribeSingleRunJobs(app, "Twin runs of the size grid");
   BT_CLI_PARSE(app, argc, argv);
   if (!dataset.empty()) {
     job.dataset = dataset[0];
@@ -43,7 +44,9 @@ int main(int argc, char** argv) {
   if (!data_root.empty()) job.data_root = data_root;
   if (load >= 0) job.load_n = load;
   job.command_line = bt::JoinCommandLine(argc, argv);
+  job.options.jobs = fleet.fleet.jobs;
   if (!fleet.manifest.empty()) {
+    job.options.jobs = 1;  // The rows give the parallelism.
     fleet.base = job;
     fleet.fleet.quiet = job.quiet;
     fleet.fleet.command_line = job.command_line;

@@ -2,6 +2,7 @@
 // twin lacks, add them and report the error before and after (docs/update.md).
 //   update --file 130.mat --format cwru --bearing 6205 --rpm 1796 --fault outer [--holdout F...]
 //   update --dataset cwru 130 --holdout-dataset cwru 131 [--json OUT] [--report DIR] [--seed K]
+//          [--jobs N: twin simulations at once, default every core; the output is the same]
 //   update --manifest records.csv --out-dir DIR [--jobs N]   (docs/fleet.md)
 #include <string>
 #include <vector>
@@ -64,10 +65,13 @@ int main(int argc, char** argv) {
   app.add_option("--out-dir", fleet.fleet.out_dir, "Output folder of a --manifest run: DIR/<id>/, summaries")
       ->needs("--manifest");
   bt::app::AddFleetFlags(app, fleet.fleet);
+  bt::app::DescribeSingleRunJobs(app, "Twin simulations");
   BT_CLI_PARSE(app, argc, argv);
   if (!fleet.manifest.empty()) {
     if (!data_root.empty()) f.data_root = data_root;
     f.command_line = bt::JoinCommandLine(argc, argv);
+    // The rows give the parallelism: each row's update runs its twins on one thread.
+    f.options.jobs = 1;
     fleet.base = f;
     fleet.fleet.quiet = f.quiet;
     fleet.fleet.command_line = f.command_line;
@@ -84,6 +88,7 @@ int main(int argc, char** argv) {
     for (std::size_t i = 0; i + 1 < holdout_dataset.size(); i += 2)
       f.holdout_records.emplace_back(holdout_dataset[i], holdout_dataset[i + 1]);
     if (!data_root.empty()) f.data_root = data_root;
+    f.options.jobs = fleet.fleet.jobs;  // --jobs: twin simulations at once (0: every core).
     f.json_out = json_out;
     f.report_dir = report_dir;
     f.command_line = bt::JoinCommandLine(argc, argv);

@@ -1,6 +1,7 @@
 #include "calibrate/size.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -15,6 +16,7 @@
 #include "common/data_root.h"
 #include "common/error.h"
 #include "common/html_report.h"
+#include "common/parallel.h"
 #include "common/svg_plot.h"
 #include "ingest/catalog.h"
 #include "ingest/read_recording.h"
@@ -207,6 +209,7 @@ void SizeOptions::Validate() const {
   if (replicates < 1 || replicates > 20) bad("replicates", replicates, "in [1, 20]");
   if (!(segment_periods >= 4)) bad("segment_periods", segment_periods, ">= 4");
   if (bootstrap < 20 || bootstrap > 100000) bad("bootstrap", bootstrap, "in [20, 100000]");
+  if (jobs < 0 || jobs > 1024) bad("jobs", jobs, "in [0, 1024] (0: every core)");
 }
 
 SizeResult EstimateDefectSize(const std::vector<double>& x, double fs_hz, twin::TwinParameters base,
@@ -286,26 +289,36 @@ SizeResult EstimateDefectSize(const std::vector<double>& x, double fs_hz, twin::
     const ingest::Recording rec = twin::Simulate(p, sim);
     return rec.channels[rec.ChannelIndex("vertical")].samples;  // The load line (docs/calibration.md).
   };
+  // Every (width, replicate) twin is independent (seed from both, never the thread): they run
+  // on options.jobs threads into their own slots and are gathered in order below.
+  const std::size_t reps = static_cast<std::size_t>(options.replicates);
+  std::vector<std::vector<double>> ys(widths.size() * reps);
+  std::vector<std::vector<SegmentFeatures>> seg_sets(ys.size());
+  std::atomic<long> done{0};
+  ParallelFor(ys.size(), ResolveJobs(options.jobs), [&](std::size_t i) {
+    const std::size_t j = i / reps;
+    const int rep = static_cast<int>(i % reps);
+    ys[i] = simulate(widths[j], options.seed + 1000 * rep + j);
+    seg_sets[i] = MeasureSegments(ys[i], fs_hz, length, lo, hi, f);
+    if (seg_sets[i].empty())
+      throw ConfigError("size: SizeOptions::simulated_s is shorter than one segment (" +
+                        F(length / fs_hz) + " s)");
+    progress.Step("size: twin grid", ++done, static_cast<long>(ys.size()));
+  });
   std::vector<std::vector<LogVec>> tlog(widths.size());
   for (std::size_t j = 0; j < widths.size(); ++j) {
     std::vector<SegmentFeatures> all;
-    std::vector<double> first;
-    for (int rep = 0; rep < options.replicates; ++rep) {
-      const std::vector<double> y = simulate(widths[j], options.seed + 1000 * rep + j);
-      const auto segs = MeasureSegments(y, fs_hz, length, lo, hi, f);
-      if (segs.empty())
-        throw ConfigError("size: SizeOptions::simulated_s is shorter than one segment (" +
-                          F(length / fs_hz) + " s)");
+    for (std::size_t rep = 0; rep < reps; ++rep) {
+      const auto& segs = seg_sets[j * reps + rep];
       all.insert(all.end(), segs.begin(), segs.end());
-      if (rep == 0) first = y;
       for (const auto& s : segs) tlog[j].push_back(s.Log());
     }
+    const std::vector<double>& first = ys[j * reps];
     SizeGridPoint g;
     g.width_m = widths[j];
     g.felt_depth_m = FeltDepth(base.geometry, widths[j], options.depth_m);
     g.twin = Summarise(all, first, fs_hz);
     r.grid.push_back(g);
-    progress.Step("size: twin grid", static_cast<long>(j + 1), static_cast<long>(widths.size()));
   }
 
   // 4. Inversion, then the bootstrap over measured and twin segments.

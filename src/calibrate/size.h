@@ -38,6 +38,8 @@ struct SizeOptions {
   double segment_periods = 12;   ///< Segment length in fault periods (>= 4 for the SES line).
   int bootstrap = 200;           ///< Resamples behind the 95% interval.
   std::uint64_t seed = 1;
+  /// Twin runs at once (0: every core); the result is the same for every value.
+  int jobs = 0;
   void Validate() const;
 };
 

@@ -1,11 +1,13 @@
 #include "calibrate/twin_map.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 
 #include "calibrate/internal/pchip.h"
 #include "common/error.h"
+#include "common/parallel.h"
 #include "ingest/catalog.h"
 #include "twin/simulate.h"
 
@@ -76,6 +78,8 @@ void TwinMapOptions::Validate() const {
     throw ConfigError("TwinMapOptions::min_simulated_s = " + std::to_string(min_simulated_s) + "; must be > 0");
   if (!(settle_s >= 0))
     throw ConfigError("TwinMapOptions::settle_s = " + std::to_string(settle_s) + "; must be >= 0");
+  if (jobs < 0 || jobs > 1024)
+    throw ConfigError("TwinMapOptions::jobs = " + std::to_string(jobs) + "; must be in [0, 1024] (0: every core)");
 }
 
 void InversionWeights::Validate() const {
@@ -210,8 +214,11 @@ TwinMap BuildTwinMap(twin::TwinParameters base, double fs_hz, long window_sample
   // 2. The grid along the growth path: a coarse pass over the whole path finds where the map
   // stops being one-to-one, then a fine pass covers that range with the full number of sizes.
   auto run_grid = [&](const std::vector<double>& widths, const std::string& stage) {
-    std::vector<TwinMapPoint> points;
-    for (std::size_t j = 0; j < widths.size(); ++j) {
+    // The sizes are independent (seed from j, never the thread): options.jobs threads, each
+    // point into its own slot.
+    std::vector<TwinMapPoint> points(widths.size());
+    std::atomic<long> done{0};
+    ParallelFor(widths.size(), ResolveJobs(options.jobs), [&](std::size_t j) {
       twin::TwinParameters p = base;
       if (widths[j] > 0) {
         p.defect.location = DefectLocationFor(fault_family);
@@ -221,9 +228,9 @@ TwinMap BuildTwinMap(twin::TwinParameters base, double fs_hz, long window_sample
       TwinMapPoint pt = window_features(simulate(p, options.seed + 1000 + j));
       pt.width_m = widths[j];
       pt.depth_m = widths[j] > 0 ? FeltDepth(base.geometry, widths[j], options.path.depth_m) : 0.0;
-      points.push_back(pt);
-      progress.Step("calibrate: twin map, " + stage, static_cast<long>(j + 1), static_cast<long>(widths.size()));
-    }
+      points[j] = pt;
+      progress.Step("calibrate: twin map, " + stage, ++done, static_cast<long>(widths.size()));
+    });
     return points;
   };
   // In this model the RMS stops growing once the spall is so wide that the ball loses contact

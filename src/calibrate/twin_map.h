@@ -36,6 +36,8 @@ struct TwinMapOptions {
   double min_simulated_s = 0.6;
   double settle_s = 0.08;       ///< Simulated, then discarded, before each grid point.
   std::uint64_t seed = 1;
+  /// Grid points simulated at once (0: every core); the map is the same for every value.
+  int jobs = 0;
   void Validate() const;
 };
 

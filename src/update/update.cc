@@ -1,12 +1,14 @@
 #include "update/update.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <ostream>
 #include <sstream>
 
 #include "common/error.h"
+#include "common/parallel.h"
 #include "twin/simulate.h"
 #include "update/internal/evaluator.h"
 #include "update/internal/search.h"
@@ -36,7 +38,8 @@ double StudentT975(int n) {
 // The state the steps of the loop share: the prepared cases, the model so far and its
 // residuals on fit and held-out data.
 struct Loop {
-  Loop(const UpdateProblem& p, const UpdateOptions& o, const Progress& pr, long* sims)
+  Loop(const UpdateProblem& p, const UpdateOptions& o, const Progress& pr,
+       std::atomic<long>* sims)
       : problem(p), o(o), progress(pr), ev(o, sims) {}
   const UpdateProblem& problem;
   const UpdateOptions& o;
@@ -106,17 +109,22 @@ struct Candidate {
 // (docs/update.md §3.2). Best first.
 std::vector<Candidate> RankCandidates(const Loop& L) {
   const UpdateOptions& o = L.o;
-  std::vector<Candidate> cands;
   const Signature twin_now = L.ev.TwinSignature(L.fit[0], L.model);
   const twin::TwinParameters params_now =
       ApplyEffects(L.problem.fit[0].declared, L.model.effects, L.model.values);
+  std::vector<EffectKind> kinds;
   for (EffectKind kind : o.candidates) {
     if (std::find(L.model.effects.begin(), L.model.effects.end(), kind) != L.model.effects.end())
       continue;
-    Candidate c;
+    if (EffectApplicable(kind, L.fit[0].measured)) kinds.push_back(kind);
+  }
+  // The candidates' searches are independent: one thread each, results in candidate order.
+  std::vector<Candidate> cands(kinds.size());
+  ParallelFor(kinds.size(), ResolveJobs(o.jobs), [&](std::size_t i) {
+    const EffectKind kind = kinds[i];
+    Candidate& c = cands[i];
     c.score.effect = kind;
-    c.score.applicable = EffectApplicable(kind, L.fit[0].measured);
-    if (!c.score.applicable) continue;
+    c.score.applicable = true;
     c.spec = GetEffectSpec(kind, L.fs);
     const EffectSpec& spec = c.spec;
     std::vector<double> x0 = InitialEstimate(kind, L.fit[0].measured, twin_now, params_now);
@@ -152,8 +160,7 @@ std::vector<Candidate> RankCandidates(const Loop& L) {
     c.residual = L.ev.Eval(L.fit, L.model.With(kind, v), o.seed, o.ranking_replicates);
     c.score.combined = c.residual.combined();
     c.score.aic = L.Aic(c.residual, L.model.num_params() + static_cast<int>(v.size()));
-    cands.push_back(std::move(c));
-  }
+  });
   std::sort(cands.begin(), cands.end(),
             [](const Candidate& a, const Candidate& b) { return a.score.aic < b.score.aic; });
   return cands;
@@ -363,8 +370,10 @@ std::vector<std::vector<double>> Bootstrap(const Loop& L, const Candidate& best,
   const UpdateOptions& o = L.o;
   const EffectKind effect = best.score.effect;
   const Model trial = L.model.With(effect, v);
-  std::vector<std::vector<double>> out;
-  for (int b = 0; b < o.bootstrap_replicates; ++b) {
+  // The records are independent: one thread each, results in record order (seeds from b).
+  std::vector<std::vector<double>> out(static_cast<std::size_t>(o.bootstrap_replicates));
+  ParallelFor(out.size(), ResolveJobs(o.jobs), [&](std::size_t bi) {
+    const int b = static_cast<int>(bi);
     const std::uint64_t measured_seed = o.seed + 0x2545F4914F6CDD1DULL * (2 * b + 1);
     const std::uint64_t twin_seed = o.seed + 0x2545F4914F6CDD1DULL * (2 * b + 2);
     std::vector<Case> pseudo;
@@ -390,8 +399,8 @@ std::vector<std::vector<double>> Bootstrap(const Loop& L, const Candidate& best,
       return L.ev.Eval(pp, L.model.With(effect, x), twin_seed).rss();
     };
     double fb = 0;
-    out.push_back(internal::SearchBox(rss_at, best.lo, best.hi, v, o.bootstrap_evaluations, &fb));
-  }
+    out[bi] = internal::SearchBox(rss_at, best.lo, best.hi, v, o.bootstrap_evaluations, &fb);
+  });
   return out;
 }
 
@@ -602,6 +611,7 @@ void UpdateOptions::Validate() const {
   if (!(min_signature_share >= 0 && min_signature_share <= 1))
     reject("min_signature_share", min_signature_share, "in [0, 1]");
   if (!(unexplained_factor >= 1)) reject("unexplained_factor", unexplained_factor, ">= 1");
+  if (jobs < 0 || jobs > 1024) reject("jobs", jobs, "in [0, 1024] (0: every core)");
   if (!(identifiability_cosine > 0 && identifiability_cosine <= 1))
     reject("identifiability_cosine", identifiability_cosine, "in (0, 1]");
 }
@@ -710,7 +720,8 @@ UpdateResult RunUpdate(const UpdateProblem& problem, const UpdateOptions& o,
   if (problem.fit.empty()) throw ConfigError("UpdateProblem::fit is empty; give a measured record");
   UpdateResult result;
   result.holdout_description = problem.holdout_description;
-  Loop L(problem, o, progress, &result.simulations);
+  std::atomic<long> simulations{0};
+  Loop L(problem, o, progress, &simulations);
   for (const Case& c : problem.fit) L.fit.push_back(L.ev.Prepare(c));
   for (const Case& c : problem.holdout) L.hold.push_back(L.ev.Prepare(c));
   L.fs = problem.fit[0].fs_hz;
@@ -735,6 +746,7 @@ UpdateResult RunUpdate(const UpdateProblem& problem, const UpdateOptions& o,
     if (!RunStep(L, step, &result, &stop)) break;
   }
   Summarize(L, stop, &result);
+  result.simulations = simulations.load();
   return result;
 }
 

@@ -61,6 +61,9 @@ struct UpdateOptions {
   /// "not identifiable" apart.
   double identifiability_cosine = 0.98;
   std::vector<EffectKind> candidates = AllEffects();
+  /// Twin simulations run at once (0: every core). The result is the same for every value:
+  /// each simulation has its own slot and seed, never the thread's (docs/update.md §3.1).
+  int jobs = 0;
   void Validate() const;
 };
 

@@ -30,6 +30,7 @@ class KnownTruth : public ::testing::Test {
     const RunSource run = WriteSyntheticRun(*spec_, *dir_ / "run", 2, Progress(true));
     CalibrateOptions o;
     o.seed = 5;  // The twin map's noise differs from the run's.
+    o.twin_map.jobs = 3;  // Deterministic compares it with a one-thread calibration.
     calibration_ = new Calibration(Calibrate(run, o, Progress(true)));
   }
   static void TearDownTestSuite() {
@@ -95,10 +96,11 @@ TEST_F(KnownTruth, TrajectoryWithin10Percent) {
   EXPECT_GE(checked, 8);
 }
 
-// The same run and seed give a bit-identical calibration.
+// The same run and seed give a bit-identical calibration, on one thread as on three.
 TEST_F(KnownTruth, Deterministic) {
   CalibrateOptions o;
   o.seed = 5;
+  o.twin_map.jobs = 1;
   const Calibration again = Calibrate(calibration_->run, o, Progress(true));
   EXPECT_EQ(ToJson(again).dump(), ToJson(*calibration_).dump());
 }

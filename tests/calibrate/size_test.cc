@@ -73,14 +73,14 @@ TEST(SizeCli, BadInputNamesTheFileAndWritesNothing) {
 
 // One record end to end: the JSON holds what issue 11 asks for, the interval holds the
 // estimate, the identified resonance is in band, the input checksum is recorded, and a second
-// run with the same seed writes the same bytes.
+// run with the same seed writes the same bytes, on one thread where the first used three.
 TEST(SizeCli, Cwru234JsonAndDeterminism) {
   const fs::path file = RecordOrEmpty("234");
   if (file.empty()) GTEST_SKIP() << "CWRU 234.mat not in the data root: " << DataRootHelp();
   const fs::path dir = test_support::FreshDir("bt_size_", "234");
-  const CliResult r = Exec("--dataset cwru 234 --quiet --json " + (dir / "a.json").string());
+  const CliResult r = Exec("--dataset cwru 234 --quiet --jobs 3 --json " + (dir / "a.json").string());
   ASSERT_EQ(r.code, 0) << r.out;
-  ASSERT_EQ(Exec("--dataset cwru 234 --quiet --json " + (dir / "b.json").string()).code, 0);
+  ASSERT_EQ(Exec("--dataset cwru 234 --quiet --jobs 1 --json " + (dir / "b.json").string()).code, 0);
   const nlohmann::json j = ReadJson(dir / "a.json");
   EXPECT_EQ(j["schema_version"], "bearingtwin.size/1");
   EXPECT_EQ(j["fault"], "outer");
@@ -93,7 +93,7 @@ TEST(SizeCli, Cwru234JsonAndDeterminism) {
   EXPECT_LT(f0, 0.5 * fs_hz);
   EXPECT_EQ(j["provenance"]["inputs"][0]["sha256"], Sha256File(file));
   EXPECT_FALSE(j["provenance"]["git_commit"].get<std::string>().empty());
-  // The runs differ only in the output name on their command lines.
+  // The runs differ only in the output name and --jobs on their command lines.
   nlohmann::json a = j, b = ReadJson(dir / "b.json");
   a["provenance"].erase("command_line");
   b["provenance"].erase("command_line");

@@ -1,8 +1,10 @@
 bt_test(update_test SOURCES residual_test.cc DEPS bt_update LABEL update)
 
-# Undeclared effects in twin data: about 2.5 min on one core (Release).
+# Undeclared effects in twin data: about 4 min on one core (Release), the most of the update
+# label; left out of the ASan/UBSan run, which covers the same code through the threads, job,
+# late-life and fleet tests (docs/reliability.md §5).
 bt_test(update_hidden_effects_test SOURCES hidden_effects_test.cc DEPS bt_update
-        LABEL update TIMEOUT 300)
+        LABEL update TIMEOUT 300 SLOW_SANITIZE)
 
 # Real records (skipped when the data root or a file is missing): late-life XJTU-SY and FEMTO
 # snapshots, and the CWRU table (five updates on 10 s records, about 6 min on one core;
@@ -21,7 +23,7 @@ endif()
 
 # calibrate --close-loop: a calibrated twin-generated run with an undeclared 50 Hz line.
 bt_test(update_close_loop_test SOURCES close_loop_test.cc DEPS bt_update LABEL update
-        TIMEOUT 300)
+        TIMEOUT 300 SLOW_SANITIZE)
 if(TARGET calibrate)
   add_dependencies(update_close_loop_test calibrate)
 endif()
@@ -32,3 +34,6 @@ endif()
 bt_test(update_impulse_model_test SOURCES impulse_model_test.cc impulse_model.cc LABEL update)
 bt_test(update_independent_effects_test
         SOURCES independent_effects_test.cc impulse_model.cc DEPS bt_update LABEL slow_sanitize)
+
+# UpdateOptions::jobs: the same result, byte for byte, on 1, 2 and 3 threads.
+bt_test(update_threads_test SOURCES threads_test.cc DEPS bt_update LABEL update)

@@ -5,6 +5,7 @@
 #include <initializer_list>
 #include <limits>
 
+#include "common/parallel.h"
 #include "twin/simulate.h"
 
 namespace bt::update::internal {
@@ -93,7 +94,7 @@ Signature Evaluator::TwinSignature(const Prepared& p, const Model& m, std::uint6
   so.fs_hz = p.c->fs_hz;
   so.seed = seed;
   const ingest::Recording rec = twin::Simulate(params, so);
-  ++*sims_;
+  ++*sims_;  // atomic: Eval runs twins on several threads.
   SignatureContext ctx = p.measured.context;
   ctx.shaft_speed_hz = params.operating.shaft_speed_hz;
   TwinFamilyLines(params, p.c->family, &ctx.fault_fundamental_hz, &ctx.sideband_spacing_hz);
@@ -108,14 +109,19 @@ Residual Evaluator::Eval(const std::vector<Prepared>& ps, const Model& m) const 
 Residual Evaluator::Eval(const std::vector<Prepared>& ps, const Model& m, std::uint64_t seed,
                            int replicates) const {
   if (replicates <= 0) replicates = o_.twin_replicates;
+  // Every (case, replicate) twin is independent: they run on o_.jobs threads into their own
+  // slots and are averaged in order, so the result does not depend on the thread count.
+  const std::size_t per_case = static_cast<std::size_t>(replicates);
+  std::vector<Residual> reps(ps.size() * per_case);
+  ParallelFor(reps.size(), ResolveJobs(o_.jobs), [&](std::size_t i) {
+    const Prepared& p = ps[i / per_case];
+    const int r = static_cast<int>(i % per_case);
+    reps[i] = ComputeResidual(p.measured, TwinSignature(p, m, ReplicateSeed(seed, r)), o_.residual);
+  });
   std::vector<Residual> parts;
-  for (const Prepared& p : ps) {
-    std::vector<Residual> reps;
-    for (int r = 0; r < replicates; ++r) {
-      reps.push_back(ComputeResidual(p.measured, TwinSignature(p, m, ReplicateSeed(seed, r)),
-                                     o_.residual));
-    }
-    parts.push_back(AverageResiduals(reps));
+  for (std::size_t c = 0; c < ps.size(); ++c) {
+    parts.push_back(AverageResiduals(std::vector<Residual>(reps.begin() + c * per_case,
+                                                           reps.begin() + (c + 1) * per_case)));
   }
   return Concatenate(parts);
 }

@@ -2,6 +2,7 @@
 // model for a measured case and compare the signatures (docs/update.md §3.1).
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <vector>
 
@@ -33,7 +34,7 @@ double Cosine(const std::vector<double>& a, const std::vector<double>& b);
 /// Simulates twins and computes residuals; counts the simulations in *sims.
 class Evaluator {
  public:
-  Evaluator(const UpdateOptions& o, long* sims) : o_(o), sims_(sims) {}
+  Evaluator(const UpdateOptions& o, std::atomic<long>* sims) : o_(o), sims_(sims) {}
 
   /// The measured signature of a case, in the band chosen on the measured record.
   Prepared Prepare(const Case& c) const;
@@ -53,7 +54,7 @@ class Evaluator {
 
  private:
   const UpdateOptions& o_;
-  long* sims_;
+  std::atomic<long>* sims_;
 };
 
 }  // namespace bt::update::internal
