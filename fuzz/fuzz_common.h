@@ -33,14 +33,18 @@ inline const std::filesystem::path& ScratchDir() {
     auto d = base / ("bt_fuzz_" + std::to_string(::getpid()));
     std::filesystem::create_directories(d);
     // Removed when the fuzzer exits normally; a crash leaves it for inspection.
-    std::atexit([] { std::error_code e; std::filesystem::remove_all(ScratchDir(), e); });
+    std::atexit([] {
+      std::error_code e;
+      std::filesystem::remove_all(ScratchDir(), e);
+    });
     return d;
   }();
   return dir;
 }
 
 /// Writes the fuzz input to ScratchDir()/relative (creating folders) and returns the path.
-inline std::filesystem::path WriteInput(const std::string& relative, const uint8_t* data, size_t size) {
+inline std::filesystem::path WriteInput(const std::string& relative, const uint8_t* data,
+                                        size_t size) {
   const auto path = ScratchDir() / relative;
   std::filesystem::create_directories(path.parent_path());
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
@@ -61,7 +65,8 @@ void Guarded(const char* what, F&& body) {
   } catch (const bt::Error&) {
     // Rejected with a documented error: the expected outcome for bad input.
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "fuzz finding in %s: unexpected %s: %s\n", what, typeid(e).name(), e.what());
+    std::fprintf(stderr, "fuzz finding in %s: unexpected %s: %s\n", what, typeid(e).name(),
+                 e.what());
     std::abort();
   } catch (...) {
     std::fprintf(stderr, "fuzz finding in %s: unexpected non-std exception\n", what);

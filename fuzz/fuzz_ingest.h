@@ -15,12 +15,14 @@ namespace bt::fuzz {
 /// finite sample rate.
 inline void CheckRecording(const bt::ingest::Recording& r) {
   Check(!r.channels.empty(), "accepted recording has no channels");
-  Check(r.sample_rate_hz > 0 && std::isfinite(r.sample_rate_hz), "accepted recording has a bad sample rate");
+  Check(r.sample_rate_hz > 0 && std::isfinite(r.sample_rate_hz),
+        "accepted recording has a bad sample rate");
   const std::size_t n = r.num_samples();
   Check(n > 0, "accepted recording has no samples");
   for (const auto& c : r.channels) {
     Check(c.samples.size() == n, "accepted recording has channels of different lengths");
-    for (double x : c.samples) Check(std::isfinite(x), "accepted recording holds a NaN or Inf sample");
+    for (double x : c.samples)
+      Check(std::isfinite(x), "accepted recording holds a NaN or Inf sample");
   }
 }
 

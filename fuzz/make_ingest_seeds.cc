@@ -24,7 +24,8 @@ namespace {
 
 std::vector<double> Wave(std::size_t n, double scale, double phase) {
   std::vector<double> v(n);
-  for (std::size_t i = 0; i < n; ++i) v[i] = scale * std::sin(0.37 * static_cast<double>(i) + phase) + 0.001 * i;
+  for (std::size_t i = 0; i < n; ++i)
+    v[i] = scale * std::sin(0.37 * static_cast<double>(i) + phase) + 0.001 * i;
   return v;
 }
 
@@ -60,7 +61,8 @@ std::string ToCrlf(const std::string& s) {
 }
 
 std::string Replace(std::string s, char from, char to) {
-  for (auto& c : s) if (c == from) c = to;
+  for (auto& c : s)
+    if (c == from) c = to;
   return s;
 }
 
@@ -71,7 +73,8 @@ matvar_t* Char(const char* name, const std::string& text) {
 
 matvar_t* Row(const char* name, const std::vector<double>& data) {
   std::size_t dims[2] = {1, data.size()};
-  return Mat_VarCreate(name, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, const_cast<double*>(data.data()), 0);
+  return Mat_VarCreate(name, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, const_cast<double*>(data.data()),
+                       0);
 }
 
 // A Paderborn file: <stem> = struct {Info, X, Y, Description}, Y = 1xN {Name, Type, Data, Unit,
@@ -81,8 +84,13 @@ void WritePaderborn(const fs::path& path, bool with_speed_force, matio_compressi
   mat_t* mat = Mat_CreateVer(path.c_str(), nullptr, MAT_FT_MAT5);
   if (!mat) throw bt::IoError("cannot create " + path.string());
   const std::string stem = path.stem().string();
-  struct Ch { const char* name; const char* unit; std::size_t n; };
-  std::vector<Ch> chans = {{"phase_current_1", "A", 40}, {"phase_current_2", "A", 40}, {"vibration_1", "", 41}};
+  struct Ch {
+    const char* name;
+    const char* unit;
+    std::size_t n;
+  };
+  std::vector<Ch> chans = {
+      {"phase_current_1", "A", 40}, {"phase_current_2", "A", 40}, {"vibration_1", "", 41}};
   if (with_speed_force) {
     chans.push_back({"speed", "rpm", 4});
     chans.push_back({"force", "kN", 4});
@@ -98,7 +106,8 @@ void WritePaderborn(const fs::path& path, bool with_speed_force, matio_compressi
     Mat_VarSetStructFieldByName(y, "Type", i, Char("Type", "Data"));
     Mat_VarSetStructFieldByName(y, "Data", i, Row("Data", d));
     Mat_VarSetStructFieldByName(y, "Unit", i, Char("Unit", chans[i].unit));
-    Mat_VarSetStructFieldByName(y, "Raster", i, Char("Raster", i < 3 ? "HostService" : "Mech_4kHz"));
+    Mat_VarSetStructFieldByName(y, "Raster", i,
+                                Char("Raster", i < 3 ? "HostService" : "Mech_4kHz"));
   }
   std::size_t one[2] = {1, 1};
   const char* info_fields[] = {"Revision"};
@@ -126,7 +135,8 @@ void TextSeeds(const fs::path& out) {
   Put(out / "fuzz_xjtu_csv/lf.csv", xjtu);
   Put(out / "fuzz_xjtu_csv/crlf.csv", ToCrlf(xjtu));
   Put(out / "fuzz_xjtu_csv/bom.csv", "\xEF\xBB\xBF" + xjtu);
-  Put(out / "fuzz_xjtu_csv/one_row.csv", "Horizontal_vibration_signals,Vertical_vibration_signals\n-0.1,+2e-3\n");
+  Put(out / "fuzz_xjtu_csv/one_row.csv",
+      "Horizontal_vibration_signals,Vertical_vibration_signals\n-0.1,+2e-3\n");
   // FEMTO: 6 columns with clock, ',' or ';'.
   Recording f = MakeRecording({"horizontal", "vertical"}, 32, 25600);
   f.time_s = 9 * 3600 + 39 * 60 + 39.5;
@@ -136,10 +146,12 @@ void TextSeeds(const fs::path& out) {
   Put(out / "fuzz_femto_csv/semicolon.csv", Replace(femto, ',', ';'));
   Put(out / "fuzz_femto_csv/crlf_bom.csv", "\xEF\xBB\xBF" + ToCrlf(femto));
   // IMS: 4 and 8 tab-separated channels.
-  bt::ingest::WriteRecording(tmp / "ims4", MakeRecording({"ch1", "ch2", "ch3", "ch4"}, 24, 20000), Format::kIms);
-  bt::ingest::WriteRecording(tmp / "ims8",
-                             MakeRecording({"ch1", "ch2", "ch3", "ch4", "ch5", "ch6", "ch7", "ch8"}, 12, 20000),
+  bt::ingest::WriteRecording(tmp / "ims4", MakeRecording({"ch1", "ch2", "ch3", "ch4"}, 24, 20000),
                              Format::kIms);
+  bt::ingest::WriteRecording(
+      tmp / "ims8",
+      MakeRecording({"ch1", "ch2", "ch3", "ch4", "ch5", "ch6", "ch7", "ch8"}, 12, 20000),
+      Format::kIms);
   Put(out / "fuzz_ims_csv/four", Slurp(tmp / "ims4"));
   Put(out / "fuzz_ims_csv/eight", Slurp(tmp / "ims8"));
   Put(out / "fuzz_ims_csv/blanks", Replace(Slurp(tmp / "ims4"), '\t', ' '));
@@ -150,14 +162,17 @@ void MatSeeds(const fs::path& out) {
   // CWRU, written by bearingtwin's writer; the stem's number gives X<nnn>.
   Recording all = MakeRecording({"DE", "FE", "BA"}, 40, 12000);
   bt::ingest::WriteRecording(out / "fuzz_cwru_mat/105.mat", all, Format::kCwru);
-  bt::ingest::WriteRecording(out / "fuzz_cwru_mat/de_only_105.mat", MakeRecording({"DE"}, 24, 12000), Format::kCwru);
+  bt::ingest::WriteRecording(out / "fuzz_cwru_mat/de_only_105.mat",
+                             MakeRecording({"DE"}, 24, 12000), Format::kCwru);
   // A set not named after the file (the 174.mat quirk).
-  bt::ingest::WriteRecording(out / "fuzz_cwru_mat/x173.mat", MakeRecording({"DE", "FE"}, 16, 48000), Format::kCwru);
+  bt::ingest::WriteRecording(out / "fuzz_cwru_mat/x173.mat", MakeRecording({"DE", "FE"}, 16, 48000),
+                             Format::kCwru);
   fs::rename(out / "fuzz_cwru_mat/x173.mat", out / "fuzz_cwru_mat/173_quirk");
   WritePaderborn(out / "fuzz_paderborn_mat/N15_M07_F10_KA01_1.mat", true, MAT_COMPRESSION_NONE);
   fs::rename(out / "fuzz_paderborn_mat/N15_M07_F10_KA01_1.mat", out / "fuzz_paderborn_mat/full");
   WritePaderborn(out / "fuzz_paderborn_mat/N15_M07_F10_KA01_1.mat", false, MAT_COMPRESSION_NONE);
-  fs::rename(out / "fuzz_paderborn_mat/N15_M07_F10_KA01_1.mat", out / "fuzz_paderborn_mat/no_speed");
+  fs::rename(out / "fuzz_paderborn_mat/N15_M07_F10_KA01_1.mat",
+             out / "fuzz_paderborn_mat/no_speed");
   WritePaderborn(out / "fuzz_paderborn_mat/N15_M07_F10_KA01_1.mat", true, MAT_COMPRESSION_ZLIB);
   fs::rename(out / "fuzz_paderborn_mat/N15_M07_F10_KA01_1.mat", out / "fuzz_paderborn_mat/zlib");
 }

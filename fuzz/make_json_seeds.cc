@@ -29,8 +29,8 @@ void Put(const fs::path& p, const std::string& bytes) {
 void JsonSeeds(const fs::path& out) {
   using bt::twin::DefectLocation;
   int k = 0;
-  for (DefectLocation loc : {DefectLocation::kNone, DefectLocation::kOuterRace, DefectLocation::kInnerRace,
-                             DefectLocation::kBall}) {
+  for (DefectLocation loc : {DefectLocation::kNone, DefectLocation::kOuterRace,
+                             DefectLocation::kInnerRace, DefectLocation::kBall}) {
     const int index = k++;
     bt::twin::TwinParameters p = bt::twin::DefaultTwinParameters(index % 2 ? "6203" : "6205");
     p.defect.location = loc;
@@ -41,7 +41,8 @@ void JsonSeeds(const fs::path& out) {
     }
     nlohmann::json j;
     bt::twin::to_json(j, p);
-    Put(out / "fuzz_twin_params_json" / ("params" + std::to_string(index) + ".json"), j.dump(index % 2 ? 2 : -1));
+    Put(out / "fuzz_twin_params_json" / ("params" + std::to_string(index) + ".json"),
+        j.dump(index % 2 ? 2 : -1));
   }
 #ifdef BT_FUZZ_HAVE_CALIBRATION
   namespace cal = bt::calibrate;
@@ -91,8 +92,9 @@ void JsonSeeds(const fs::path& out) {
   for (auto* law : {&c.indicator_law, &c.defect_law}) {
     law->amplitude = 1e-4;
     law->rate_per_s = 1e-3;
-    law->params = {{"c0", "m", bt::fit::ParameterEstimate::Kind::kFitted, 1e-4, 1e-5, 8e-5, 1.2e-4},
-                   {"c1", "1/s", bt::fit::ParameterEstimate::Kind::kFitted, 1e-3, 1e-4, 8e-4, 1.2e-3}};
+    law->params = {
+        {"c0", "m", bt::fit::ParameterEstimate::Kind::kFitted, 1e-4, 1e-5, 8e-5, 1.2e-4},
+        {"c1", "1/s", bt::fit::ParameterEstimate::Kind::kFitted, 1e-3, 1e-4, 8e-4, 1.2e-3}};
     law->covariance = {{1e-10, 0}, {0, 1e-8}};
     law->num_fitted = 2;
     law->num_points = 2;
@@ -118,7 +120,9 @@ void JsonSeeds(const fs::path& out) {
     cal::CalibrationFromJson(j, "seed");
     std::printf("bt_fuzz_seeds: calibration seed is accepted by CalibrationFromJson\n");
   } catch (const bt::Error& e) {
-    std::printf("bt_fuzz_seeds: note: calibration seed is rejected (%s); it still seeds the parser\n", e.what());
+    std::printf(
+        "bt_fuzz_seeds: note: calibration seed is rejected (%s); it still seeds the parser\n",
+        e.what());
   }
 #endif
 }

@@ -22,6 +22,7 @@
 
 #include "calibrate/calibration_json.h"
 #include "calibrate/jobs.h"
+#include "calibrate/size.h"
 #include "common/data_root.h"
 #include "common/error.h"
 #include "common/provenance.h"
@@ -35,7 +36,6 @@
 #include "signal/time_stats.h"
 #include "twin/simulate_command.h"
 #include "twin/twin_parameters_json.h"
-#include "calibrate/size.h"
 #include "update/job.h"
 
 namespace py = pybind11;
@@ -46,7 +46,8 @@ namespace {
 using InArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
 std::span<const double> AsSpan(const InArray& x) {
-  if (x.ndim() != 1) throw bt::DataError("x must be a 1-D array, got " + std::to_string(x.ndim()) + " dimensions");
+  if (x.ndim() != 1)
+    throw bt::DataError("x must be a 1-D array, got " + std::to_string(x.ndim()) + " dimensions");
   return {x.data(), static_cast<std::size_t>(x.size())};
 }
 
@@ -54,7 +55,8 @@ std::span<const double> AsSpan(const InArray& x) {
 py::array_t<double> ToNumpy(std::vector<double>&& v) {
   auto* owned = new std::vector<double>(std::move(v));
   py::capsule free_when_done(owned, [](void* p) { delete static_cast<std::vector<double>*>(p); });
-  return py::array_t<double>(static_cast<py::ssize_t>(owned->size()), owned->data(), free_when_done);
+  return py::array_t<double>(static_cast<py::ssize_t>(owned->size()), owned->data(),
+                             free_when_done);
 }
 
 py::dict RecordingToDict(bt::ingest::Recording&& rec) {
@@ -98,7 +100,8 @@ py::dict ResolveDataset(const std::string& name, const std::string& id,
                         const std::optional<fs::path>& data_root) {
   const auto root = bt::ResolveDataRoot(data_root);
   if (!root)
-    throw bt::DataError("no data root: " + bt::DataRootHelp() + "\n" + bt::ingest::MissingDataHelp(name));
+    throw bt::DataError("no data root: " + bt::DataRootHelp() + "\n" +
+                        bt::ingest::MissingDataHelp(name));
   py::dict d;
   py::list snapshots;
   if (IsRunDataset(name)) {
@@ -206,9 +209,9 @@ py::dict Kurtogram(const InArray& x, double fs_hz, int max_level, double min_ban
 
 // The rows of ExtractFeatures with the default FeatureOptions, as the features CLI prints them
 // (feature_json.h ToJson), one JSON object per channel.
-std::string Features(const InArray& x, double fs_hz, const std::string& bearing, double shaft_speed_hz,
-                     const std::string& channel, const std::string& source, double time_s,
-                     double band_low_hz, double band_high_hz) {
+std::string Features(const InArray& x, double fs_hz, const std::string& bearing,
+                     double shaft_speed_hz, const std::string& channel, const std::string& source,
+                     double time_s, double band_low_hz, double band_high_hz) {
   bt::ingest::Recording rec;
   rec.sample_rate_hz = fs_hz;
   rec.time_s = time_s;
@@ -222,14 +225,15 @@ std::string Features(const InArray& x, double fs_hz, const std::string& bearing,
   options.envelope.band_high_hz = band_high_hz;
   options.Validate();
   nlohmann::json a = nlohmann::json::array();
-  for (const auto& r : bt::signal::ExtractFeatures(rec, options)) a.push_back(bt::signal::ToJson(r));
+  for (const auto& r : bt::signal::ExtractFeatures(rec, options))
+    a.push_back(bt::signal::ToJson(r));
   return a.dump();
 }
 
 py::dict Simulate(bt::twin::SimulateCommand cmd, const std::string& integrator,
                   const std::string& command_line) {
-  cmd.sim.integrator.kind =
-      integrator == "reference" ? bt::twin::IntegratorKind::kReference : bt::twin::IntegratorKind::kFast;
+  cmd.sim.integrator.kind = integrator == "reference" ? bt::twin::IntegratorKind::kReference
+                                                      : bt::twin::IntegratorKind::kFast;
   if (integrator != "fast" && integrator != "reference")
     throw bt::ConfigError("integrator = '" + integrator + "'; must be fast or reference");
   bt::twin::SimulationResult result;

@@ -2,8 +2,8 @@
 // onto its documented exit code (docs/errors.md). Apps stay thin: parse, call, report.
 #pragma once
 
-#include <CLI/CLI.hpp>
 #include <malloc.h>
+#include <CLI/CLI.hpp>
 
 #include <cstdio>
 #include <exception>
@@ -49,11 +49,11 @@ inline int RunMain(const char* tool, const std::function<void()>& body) {
 
 /// Adds --version, parses argv with CLI11; returns from main with exit code 2 on a usage error,
 /// 0 on --help or --version.
-#define BT_CLI_PARSE(app, argc, argv)                                           \
-  bt::app::AddVersionFlag((app), (argv)[0]);                                     \
-  try {                                                                          \
-    (app).parse((argc), (argv));                                                 \
-  } catch (const CLI::ParseError& e) {                                           \
-    int rc = (app).exit(e);                                                      \
-    return rc == 0 ? 0 : static_cast<int>(bt::ExitCode::kUsage);                \
+#define BT_CLI_PARSE(app, argc, argv)                            \
+  bt::app::AddVersionFlag((app), (argv)[0]);                     \
+  try {                                                          \
+    (app).parse((argc), (argv));                                 \
+  } catch (const CLI::ParseError& e) {                           \
+    int rc = (app).exit(e);                                      \
+    return rc == 0 ? 0 : static_cast<int>(bt::ExitCode::kUsage); \
   }

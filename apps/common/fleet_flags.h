@@ -14,7 +14,8 @@ namespace bt::app {
 
 /// --jobs and --force; the command adds its own source flag (--manifest, --grid) and out folder.
 inline void AddFleetFlags(CLI::App& app, bt::fleet::FleetOptions& options) {
-  app.add_option("--jobs", options.jobs, "Rows run at once (default: every core; under mpirun: docs/fleet.md)")
+  app.add_option("--jobs", options.jobs,
+                 "Rows run at once (default: every core; under mpirun: docs/fleet.md)")
       ->check(CLI::Range(1, 4096));
   app.add_flag("--force", options.force, "Redo rows whose outputs are up to date");
 }
@@ -23,7 +24,8 @@ inline void AddFleetFlags(CLI::App& app, bt::fleet::FleetOptions& options) {
 /// with --manifest the rows (each row's own work on one thread, so that N rows hold N cores).
 inline void DescribeSingleRunJobs(CLI::App& app, const std::string& single_run_work) {
   app.get_option("--jobs")->description(
-      single_run_work + " at once (default: every core; the output does not change); with "
+      single_run_work +
+      " at once (default: every core; the output does not change); with "
       "--manifest: rows at once, each on one thread (docs/fleet.md)");
 }
 

@@ -12,15 +12,20 @@ int main(int argc, char** argv) {
   std::vector<std::string> dataset;
   std::string data_root;
   CLI::App app{"Condition-monitoring features of a record, a file or a run (docs/signal.md)"};
-  app.add_option("--dataset", dataset, "Catalog record or run: NAME ID, e.g. --dataset cwru 130")->expected(2);
-  app.add_option("--data-root", data_root, "Dataset root (default: ../shared/datasets, else $BEARINGTWIN_DATA)");
+  app.add_option("--dataset", dataset, "Catalog record or run: NAME ID, e.g. --dataset cwru 130")
+      ->expected(2);
+  app.add_option("--data-root", data_root,
+                 "Dataset root (default: ../shared/datasets, else $BEARINGTWIN_DATA)");
   app.add_option("--file", job.file, "One file instead of a catalog entry");
   app.add_option("--format", job.format, "Format of --file (default: guessed)")
       ->check(CLI::IsMember({"xjtu", "femto", "cwru", "ims", "paderborn"}));
   app.add_option("--bearing", job.bearing, "Catalog bearing of --file, for the fault lines");
-  app.add_option("--rpm", job.rpm, "Shaft speed of --file when the file has none [rpm]")->check(CLI::PositiveNumber);
-  app.add_option("--max-rows", job.max_rows, "Refuse files with more rows (docs/reliability.md)")->check(CLI::PositiveNumber);
-  app.add_option("--max-snapshots", job.max_snapshots, "Refuse run folders with more snapshot files")
+  app.add_option("--rpm", job.rpm, "Shaft speed of --file when the file has none [rpm]")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--max-rows", job.max_rows, "Refuse files with more rows (docs/reliability.md)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--max-snapshots", job.max_snapshots,
+                 "Refuse run folders with more snapshot files")
       ->check(CLI::PositiveNumber);
   app.add_flag("--json", job.json, "Print a JSON array of objects instead of a table");
   BT_CLI_PARSE(app, argc, argv);

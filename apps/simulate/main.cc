@@ -34,8 +34,8 @@ int main(int argc, char** argv) {
   app.add_option("--discard-s", cmd.sim.discard_s, "Settling time simulated, then dropped [s]")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--out", cmd.out_csv, "Output CSV (XJTU-SY format)")->required();
-  auto* o_params = app.add_option("--params", params, "Parameter JSON (strict)")
-                       ->check(CLI::ExistingFile);
+  auto* o_params =
+      app.add_option("--params", params, "Parameter JSON (strict)")->check(CLI::ExistingFile);
   app.add_option("--integrator", integrator, "fast | reference")
       ->check(CLI::IsMember({"fast", "reference"}));
   BT_CLI_PARSE(app, argc, argv);

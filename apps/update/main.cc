@@ -44,12 +44,14 @@ int main(int argc, char** argv) {
   app.add_option("--seed", f.options.seed, "Twin noise seed (common to every evaluation)");
   app.add_option("--twin-seconds", f.options.twin_duration_s, "Twin simulation length [s]")
       ->check(CLI::Range(0.2, 60.0));
-  app.add_option("--max-steps", f.options.max_steps, "Effects added at most")->check(CLI::Range(0, 9));
+  app.add_option("--max-steps", f.options.max_steps, "Effects added at most")
+      ->check(CLI::Range(0, 9));
   app.add_option("--twin-replicates", f.options.twin_replicates,
                  "Twin seeds averaged per evaluation (default 4)")
       ->check(CLI::Range(1, 64));
-  app.add_option("--bootstrap", f.options.bootstrap_replicates,
-                 "Bootstrap records for the intervals of an added effect (0: profile only; default 8)")
+  app.add_option(
+         "--bootstrap", f.options.bootstrap_replicates,
+         "Bootstrap records for the intervals of an added effect (0: profile only; default 8)")
       ->check(CLI::Range(0, 1000));
   app.add_option("--resonator-hz", f.resonator_hz,
                  "Declared resonator frequency [Hz] (default: the twin's, 15 kHz)")
@@ -59,10 +61,15 @@ int main(int argc, char** argv) {
   bt::fleet::UpdateFleet fleet;
   app.add_option("--manifest", fleet.manifest,
                  "CSV of records, one update each, without held-out records (docs/fleet.md)")
-      ->excludes("--dataset")->excludes("--file")->excludes("--holdout")
-      ->excludes("--holdout-dataset")->excludes("--holdout-rpm")->excludes("--json")
+      ->excludes("--dataset")
+      ->excludes("--file")
+      ->excludes("--holdout")
+      ->excludes("--holdout-dataset")
+      ->excludes("--holdout-rpm")
+      ->excludes("--json")
       ->excludes("--report");
-  app.add_option("--out-dir", fleet.fleet.out_dir, "Output folder of a --manifest run: DIR/<id>/, summaries")
+  app.add_option("--out-dir", fleet.fleet.out_dir,
+                 "Output folder of a --manifest run: DIR/<id>/, summaries")
       ->needs("--manifest");
   bt::app::AddFleetFlags(app, fleet.fleet);
   bt::app::DescribeSingleRunJobs(app, "Twin simulations");

@@ -1,7 +1,7 @@
 // Writes a full-size synthetic XJTU-SY-like run-to-failure run for the calibrate benchmark:
 //   bench_calibrate_make_run DIR [NUM_SNAPSHOTS] [SNAPSHOT_LENGTH]
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 
 #include "calibrate/generate.h"

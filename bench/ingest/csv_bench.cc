@@ -72,8 +72,8 @@ FileSet MakeFemto() {
   for (int n = 1; n <= kFemtoFiles; ++n) {
     std::string s;
     for (int i = 0; i < 2560; ++i) {
-      std::snprintf(buf, sizeof buf, "9,%d,%d,%.5g,%.3f,%.3f\n", n / 6, (n * 10) % 60, 196910.0 + i * 39.0625,
-                    g(rng), g(rng));
+      std::snprintf(buf, sizeof buf, "9,%d,%d,%.5g,%.3f,%.3f\n", n / 6, (n * 10) % 60,
+                    196910.0 + i * 39.0625, g(rng), g(rng));
       s += buf;
     }
     char name[32];
@@ -119,13 +119,24 @@ void ReadAll(benchmark::State& state, const FileSet& set, bt::ingest::Format for
                                                   benchmark::Counter::kIsIterationInvariantRate);
 }
 
-const FileSet& Xjtu() { static const FileSet s = MakeXjtu(); return s; }
-const FileSet& Femto() { static const FileSet s = MakeFemto(); return s; }
-const FileSet& Real() { static const FileSet s = RealFemto(); return s; }
+const FileSet& Xjtu() {
+  static const FileSet s = MakeXjtu();
+  return s;
+}
+const FileSet& Femto() {
+  static const FileSet s = MakeFemto();
+  return s;
+}
+const FileSet& Real() {
+  static const FileSet s = RealFemto();
+  return s;
+}
 
 void BM_XjtuCsv(benchmark::State& state) { ReadAll(state, Xjtu(), bt::ingest::Format::kXjtu); }
 void BM_FemtoCsv(benchmark::State& state) { ReadAll(state, Femto(), bt::ingest::Format::kFemto); }
-void BM_RealFemtoBearing1_2(benchmark::State& state) { ReadAll(state, Real(), bt::ingest::Format::kFemto); }
+void BM_RealFemtoBearing1_2(benchmark::State& state) {
+  ReadAll(state, Real(), bt::ingest::Format::kFemto);
+}
 
 BENCHMARK(BM_XjtuCsv)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FemtoCsv)->Unit(benchmark::kMillisecond);

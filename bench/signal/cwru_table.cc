@@ -16,14 +16,15 @@
 
 int main(int argc, char** argv) {
   namespace sig = bt::signal;
-  const auto root = bt::ResolveDataRoot(argc > 1 ? std::optional<std::filesystem::path>(argv[1])
-                                                 : std::nullopt);
+  const auto root =
+      bt::ResolveDataRoot(argc > 1 ? std::optional<std::filesystem::path>(argv[1]) : std::nullopt);
   if (!root) {
     std::fprintf(stderr, "no data root: %s\n", bt::DataRootHelp().c_str());
     return 3;
   }
-  std::printf("| record | label | fs (kHz) | rpm | kurtosis | band (Hz) | level | BPFO h1..3 SNR | "
-              "BPFI h1..3 SNR | 2xBSF h1..3 SNR | FTF h1..3 SNR | strongest line (Hz) | diagnosis |\n");
+  std::printf(
+      "| record | label | fs (kHz) | rpm | kurtosis | band (Hz) | level | BPFO h1..3 SNR | "
+      "BPFI h1..3 SNR | 2xBSF h1..3 SNR | FTF h1..3 SNR | strongest line (Hz) | diagnosis |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const std::string& id : bt::ingest::CatalogRecordIds("cwru")) {
     try {
@@ -51,12 +52,14 @@ int main(int argc, char** argv) {
           snrs[i] += (snrs[i].empty() ? "" : " / ") + std::string(b);
         }
       }
-      std::printf("| %s | %s %.3f in | %.0f | %.0f | %.2f | %.0f–%.0f | %.3g | %s | %s | %s | %s | %.1f | %s |\n",
-                  id.c_str(), bt::ingest::FaultTypeName(spec.fault), spec.fault_size_m / 0.0254,
-                  rec.sample_rate_hz / 1000, rec.condition.shaft_speed_hz * 60,
-                  sig::ComputeTimeStats(x).kurtosis, s.band_low_hz, s.band_high_hz, s.band_level,
-                  snrs[0].c_str(), snrs[1].c_str(), snrs[2].c_str(), snrs[3].c_str(),
-                  s.frequency_hz[k], d.DominantName().c_str());
+      std::printf(
+          "| %s | %s %.3f in | %.0f | %.0f | %.2f | %.0f–%.0f | %.3g | %s | %s | %s | %s | %.1f | "
+          "%s |\n",
+          id.c_str(), bt::ingest::FaultTypeName(spec.fault), spec.fault_size_m / 0.0254,
+          rec.sample_rate_hz / 1000, rec.condition.shaft_speed_hz * 60,
+          sig::ComputeTimeStats(x).kurtosis, s.band_low_hz, s.band_high_hz, s.band_level,
+          snrs[0].c_str(), snrs[1].c_str(), snrs[2].c_str(), snrs[3].c_str(), s.frequency_hz[k],
+          d.DominantName().c_str());
     } catch (const std::exception& e) {
       std::printf("| %s | error: %s |\n", id.c_str(), e.what());
     }

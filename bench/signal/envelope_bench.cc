@@ -38,7 +38,7 @@ void BM_EnvelopeSpectrumGivenBand(benchmark::State& state) {
   bt::signal::EnvelopeOptions o;
   o.band_low_hz = kBandLow;
   o.band_high_hz = kBandHigh;
-  o.edge_fraction = 0.0;        // brick-wall, like the scipy reference's FFT band
+  o.edge_fraction = 0.0;  // brick-wall, like the scipy reference's FFT band
   o.window = bt::signal::Window::kRectangular;
   for (auto _ : state) benchmark::DoNotOptimize(bt::signal::ComputeEnvelopeSpectrum(x, kFs, o));
 }

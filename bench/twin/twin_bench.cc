@@ -103,10 +103,9 @@ void BM_CvodeOutputMode(benchmark::State& state, internal::CvodeOutputMode mode,
   IntegratorStats stats;
   double sink = 0;
   for (auto _ : state) {
-    stats = internal::IntegrateCvode(*diagram, 0.0, dt, n, settings, mode,
-                                     [&](long, double, const double* x, const double* xdot) {
-                                       sink += x[3] + xdot[8];
-                                     });
+    stats = internal::IntegrateCvode(
+        *diagram, 0.0, dt, n, settings, mode,
+        [&](long, double, const double* x, const double* xdot) { sink += x[3] + xdot[8]; });
     benchmark::DoNotOptimize(sink);
   }
   state.counters["s_per_sim_s"] = benchmark::Counter(
@@ -120,25 +119,25 @@ void BM_CvodeOutputMode(benchmark::State& state, internal::CvodeOutputMode mode,
 BENCHMARK_CAPTURE(BM_Simulate, fast, IntegratorKind::kFast, 1e-4, 1.0, false)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_SimulateIssue11, fast_issue11, 1.0)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Simulate, reference_rtol1e-4, IntegratorKind::kReference, 1e-4, 0.25, false)
+BENCHMARK_CAPTURE(BM_Simulate, reference_rtol1e - 4, IntegratorKind::kReference, 1e-4, 0.25, false)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Simulate, reference_rtol1e-6, IntegratorKind::kReference, 1e-6, 0.1, false)
+BENCHMARK_CAPTURE(BM_Simulate, reference_rtol1e - 6, IntegratorKind::kReference, 1e-6, 0.1, false)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Simulate, fast_rectangular, IntegratorKind::kFast, 1e-4, 1.0, true)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Simulate, reference_rtol1e-4_rectangular, IntegratorKind::kReference, 1e-4,
+BENCHMARK_CAPTURE(BM_Simulate, reference_rtol1e - 4_rectangular, IntegratorKind::kReference, 1e-4,
                   0.25, true)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_CvodeOutputMode, normal_rtol1e-4, internal::CvodeOutputMode::kNormal, 1e-4,
+BENCHMARK_CAPTURE(BM_CvodeOutputMode, normal_rtol1e - 4, internal::CvodeOutputMode::kNormal, 1e-4,
                   0.25)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_CvodeOutputMode, one_step_rtol1e-4, internal::CvodeOutputMode::kOneStep,
+BENCHMARK_CAPTURE(BM_CvodeOutputMode, one_step_rtol1e - 4, internal::CvodeOutputMode::kOneStep,
                   1e-4, 0.25)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_CvodeOutputMode, normal_rtol1e-6, internal::CvodeOutputMode::kNormal, 1e-6,
+BENCHMARK_CAPTURE(BM_CvodeOutputMode, normal_rtol1e - 6, internal::CvodeOutputMode::kNormal, 1e-6,
                   0.1)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_CvodeOutputMode, one_step_rtol1e-6, internal::CvodeOutputMode::kOneStep,
+BENCHMARK_CAPTURE(BM_CvodeOutputMode, one_step_rtol1e - 6, internal::CvodeOutputMode::kOneStep,
                   1e-6, 0.1)
     ->Unit(benchmark::kMillisecond);
 

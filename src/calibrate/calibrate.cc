@@ -34,11 +34,12 @@ double RiseFactor(const std::vector<double>& x) {
 }
 
 // Fits the law to (t, y), or throws SolverError naming what was being fitted.
-fit::DegradationFit FitLaw(const std::vector<double>& t, const std::vector<double>& y, fit::FitOptions o,
-                           const std::string& unit, const std::string& what) {
+fit::DegradationFit FitLaw(const std::vector<double>& t, const std::vector<double>& y,
+                           fit::FitOptions o, const std::string& unit, const std::string& what) {
   o.value_unit = unit;
   fit::DegradationFit f = fit::FitDegradation(t, y, o);
-  if (!f.usable) throw SolverError("the degradation law could not be fitted to " + what + ": " + f.message);
+  if (!f.usable)
+    throw SolverError("the degradation law could not be fitted to " + what + ": " + f.message);
   return f;
 }
 
@@ -52,8 +53,8 @@ std::string Fmt(double v) {
 // Identifies the structure on the snapshot with the largest indicator RMS from the FPT on (the
 // one whose impacts ring the structure hardest) and applies it to `base` when the record shows
 // a resonance. The map calibrates its own noise, so only the resonance and damping are taken.
-void IdentifyRunStructure(const RunSource& run, const CalibrateOptions& options, const Progress& progress,
-                          Calibration* c, twin::TwinParameters* base) {
+void IdentifyRunStructure(const RunSource& run, const CalibrateOptions& options,
+                          const Progress& progress, Calibration* c, twin::TwinParameters* base) {
   const auto& snaps = c->trend.snapshots;
   std::size_t best = c->fpt.index;
   for (std::size_t i = c->fpt.index; i < snaps.size(); ++i)
@@ -62,13 +63,15 @@ void IdentifyRunStructure(const RunSource& run, const CalibrateOptions& options,
   ingest::ReadOptions ro;
   ro.channel = c->indicator_channel;
   ro.max_rows = options.trend.max_rows;
-  const ingest::Recording rec = ingest::ReadRecording(run.folder / snaps[best].file, run.format, ro);
+  const ingest::Recording rec =
+      ingest::ReadRecording(run.folder / snaps[best].file, run.format, ro);
   const auto& x = rec.channels.front().samples;
   // The kurtogram needs 256 samples, and a resonance fit a few hundred bins: an XJTU-SY
   // excerpt of ~400 rows is too short for either.
   if (x.size() < kMinIdentifySamples) {
     c->notes.push_back("structure not identified: snapshot '" + snaps[best].file + "' has only " +
-                       std::to_string(x.size()) + " samples (at least " + std::to_string(kMinIdentifySamples) +
+                       std::to_string(x.size()) + " samples (at least " +
+                       std::to_string(kMinIdentifySamples) +
                        " are needed); the parameter set's resonator is kept");
     return;
   }
@@ -77,12 +80,13 @@ void IdentifyRunStructure(const RunSource& run, const CalibrateOptions& options,
   if (so.min_band_hz == 0) so.min_band_hz = 4 * c->trend.fault_frequency_hz;
   c->structure = identify::IdentifyStructure(x, rec.sample_rate_hz, so);
   const identify::IdentifiedStructure& s = *c->structure;
-  progress.Report("calibrate: structure from '" + snaps[best].file + "': resonance " + Fmt(s.resonance_hz) +
-                  " Hz, damping " + Fmt(s.damping_ratio) + ", peak/floor " + Fmt(s.peak_to_floor) +
-                  (s.identified ? "" : " (not a clear resonance)"));
+  progress.Report("calibrate: structure from '" + snaps[best].file + "': resonance " +
+                  Fmt(s.resonance_hz) + " Hz, damping " + Fmt(s.damping_ratio) + ", peak/floor " +
+                  Fmt(s.peak_to_floor) + (s.identified ? "" : " (not a clear resonance)"));
   if (!s.identified) {
-    c->notes.push_back("structure: snapshot '" + snaps[best].file + "' shows no clear resonance (peak/floor " +
-                       Fmt(s.peak_to_floor) + "); the parameter set's resonator is kept");
+    c->notes.push_back("structure: snapshot '" + snaps[best].file +
+                       "' shows no clear resonance (peak/floor " + Fmt(s.peak_to_floor) +
+                       "); the parameter set's resonator is kept");
     return;
   }
   // A resonance the parameter set's twin already shows is not the resonator's to move: probe
@@ -98,12 +102,14 @@ void IdentifyRunStructure(const RunSource& run, const CalibrateOptions& options,
     sim.discard_s = options.twin_map.settle_s;
     sim.seed = options.seed;
     const ingest::Recording t = twin::Simulate(probe, sim);
-    const identify::IdentifiedStructure own =
-        identify::IdentifyStructure(t.channels[t.ChannelIndex(options.twin_map.twin_channel)].samples,
-                                    rec.sample_rate_hz, so);
-    if (own.identified && std::fabs(own.resonance_hz - s.resonance_hz) <= kSameModeFraction * s.resonance_hz) {
-      c->notes.push_back("structure: the identified mode " + Fmt(s.resonance_hz) + " Hz is one the twin already "
-                         "has (" + Fmt(own.resonance_hz) + " Hz with a " + Fmt(width_m * 1e3) +
+    const identify::IdentifiedStructure own = identify::IdentifyStructure(
+        t.channels[t.ChannelIndex(options.twin_map.twin_channel)].samples, rec.sample_rate_hz, so);
+    if (own.identified &&
+        std::fabs(own.resonance_hz - s.resonance_hz) <= kSameModeFraction * s.resonance_hz) {
+      c->notes.push_back("structure: the identified mode " + Fmt(s.resonance_hz) +
+                         " Hz is one the twin already "
+                         "has (" +
+                         Fmt(own.resonance_hz) + " Hz with a " + Fmt(width_m * 1e3) +
                          " mm spall); the parameter set's resonator is kept");
       return;
     }
@@ -112,20 +118,23 @@ void IdentifyRunStructure(const RunSource& run, const CalibrateOptions& options,
   identify::ApplyStructure(s, &p);
   base->structure = p.structure;
   c->structure_applied = true;
-  c->notes.push_back("structure: the twin's resonator is set to the identified mode " + Fmt(s.resonance_hz) +
-                     " Hz (ζ " + Fmt(s.damping_ratio) + ") from snapshot '" + snaps[best].file + "'");
+  c->notes.push_back("structure: the twin's resonator is set to the identified mode " +
+                     Fmt(s.resonance_hz) + " Hz (ζ " + Fmt(s.damping_ratio) + ") from snapshot '" +
+                     snaps[best].file + "'");
 }
 
 }  // namespace
 
 void CalibrateOptions::Validate() const {
   if (min_snapshots < 4)
-    throw ConfigError("CalibrateOptions::min_snapshots = " + std::to_string(min_snapshots) + "; must be >= 4");
+    throw ConfigError("CalibrateOptions::min_snapshots = " + std::to_string(min_snapshots) +
+                      "; must be >= 4");
   if (min_degradation_points < 3)
     throw ConfigError("CalibrateOptions::min_degradation_points = " +
                       std::to_string(min_degradation_points) + "; must be >= 3");
   if (!(min_rise_factor > 1))
-    throw ConfigError("CalibrateOptions::min_rise_factor = " + Fmt(min_rise_factor) + "; must be > 1");
+    throw ConfigError("CalibrateOptions::min_rise_factor = " + Fmt(min_rise_factor) +
+                      "; must be > 1");
   trend.Validate();
   fpt.Validate();
   indicator_fit.Validate();
@@ -152,12 +161,13 @@ Calibration Calibrate(const RunSource& run, const CalibrateOptions& options,
   const std::string where = "'" + run.folder.string() + "'";
   if (static_cast<long>(snaps.size()) < options.min_snapshots)
     throw DataError(where + ": only " + std::to_string(snaps.size()) +
-                    " snapshots; calibration needs at least " + std::to_string(options.min_snapshots));
+                    " snapshots; calibration needs at least " +
+                    std::to_string(options.min_snapshots));
   for (std::size_t i = 1; i < snaps.size(); ++i)
     if (!(snaps[i].time_s > snaps[i - 1].time_s))
-      throw DataError(where + ": snapshot times are not increasing: '" + snaps[i - 1].file + "' at " +
-                      Fmt(snaps[i - 1].time_s) + " s is followed by '" + snaps[i].file + "' at " +
-                      Fmt(snaps[i].time_s) + " s");
+      throw DataError(where + ": snapshot times are not increasing: '" + snaps[i - 1].file +
+                      "' at " + Fmt(snaps[i - 1].time_s) + " s is followed by '" + snaps[i].file +
+                      "' at " + Fmt(snaps[i].time_s) + " s");
 
   // Health indicator: the RMS of the channel that rises most, unless one is named.
   const auto& channels = snaps.front().channels;
@@ -214,8 +224,8 @@ Calibration Calibrate(const RunSource& run, const CalibrateOptions& options,
   if (options.identify_structure) IdentifyRunStructure(run, options, progress, &c, &base);
   TwinMapOptions mo = options.twin_map;
   mo.seed = options.seed;
-  c.map = BuildTwinMap(base, c.trend.sample_rate_hz,
-                       c.trend.snapshot_length, c.healthy_rms_g, c.trend.fault_family, mo, progress);
+  c.map = BuildTwinMap(base, c.trend.sample_rate_hz, c.trend.snapshot_length, c.healthy_rms_g,
+                       c.trend.fault_family, mo, progress);
   for (const auto& note : c.map.notes) c.notes.push_back("twin map: " + note);
   std::vector<ChannelFeatures> healthy;
   for (std::size_t i = 0; i < k0; ++i) healthy.push_back(snaps[i].Channel(c.indicator_channel));
@@ -223,7 +233,8 @@ Calibration Calibrate(const RunSource& run, const CalibrateOptions& options,
   std::vector<double> t, d;
   int saturated = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    const Inversion inv = InvertFeatures(c.map, snaps[i].Channel(c.indicator_channel), scales, options.weights);
+    const Inversion inv =
+        InvertFeatures(c.map, snaps[i].Channel(c.indicator_channel), scales, options.weights);
     DefectPoint p;
     p.index = snaps[i].index;
     p.time_s = snaps[i].time_s;
@@ -240,8 +251,10 @@ Calibration Calibrate(const RunSource& run, const CalibrateOptions& options,
     c.defect.push_back(p);
   }
   if (saturated > 0)
-    c.notes.push_back(std::to_string(saturated) + " snapshot(s) lie beyond the largest defect of the "
-                      "twin map (" + Fmt(c.map.points.back().width_m * 1e3) +
+    c.notes.push_back(std::to_string(saturated) +
+                      " snapshot(s) lie beyond the largest defect of the "
+                      "twin map (" +
+                      Fmt(c.map.points.back().width_m * 1e3) +
                       " mm); they are left out of the d(t) fit");
   if (static_cast<int>(t.size()) < options.min_degradation_points)
     throw SolverError("the defect trajectory has only " + std::to_string(t.size()) +

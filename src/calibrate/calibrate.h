@@ -27,8 +27,8 @@ struct CalibrateOptions {
   /// Health-indicator channel; "" = the channel whose RMS rises most (median of the last 10%
   /// of snapshots over the median of the first 20%).
   std::string channel;
-  long min_snapshots = 8;            ///< Fewer → DataError.
-  int min_degradation_points = 4;    ///< Snapshots needed after the FPT for the fits.
+  long min_snapshots = 8;          ///< Fewer → DataError.
+  int min_degradation_points = 4;  ///< Snapshots needed after the FPT for the fits.
   /// A trend whose last-10% RMS is less than this factor above its first-20% RMS is "flat".
   double min_rise_factor = 1.2;
   TrendOptions trend;
@@ -44,7 +44,7 @@ struct CalibrateOptions {
   bool identify_structure = true;
   TwinMapOptions twin_map;
   InversionWeights weights;
-  std::uint64_t seed = 1;            ///< Twin-map noise; recorded in the provenance.
+  std::uint64_t seed = 1;  ///< Twin-map noise; recorded in the provenance.
   void Validate() const;
 };
 
@@ -62,22 +62,22 @@ struct Calibration {
   RunSource run;
   FeatureTrend trend;
   std::string indicator_channel;
-  std::vector<double> indicator_g;      ///< RMS of the indicator channel per snapshot [g].
+  std::vector<double> indicator_g;  ///< RMS of the indicator channel per snapshot [g].
   fit::FptResult fpt;
   double fpt_time_s = 0;
   double healthy_rms_g = 0;
-  fit::DegradationFit indicator_law;    ///< A(t − t_FPT) in m/s².
+  fit::DegradationFit indicator_law;  ///< A(t − t_FPT) in m/s².
   /// The structure identified from `structure_snapshot` (absent when not attempted or the
   /// snapshot was too short); applied to the twin map when `structure_applied`.
   std::optional<identify::IdentifiedStructure> structure;
   std::string structure_snapshot;
   bool structure_applied = false;
   TwinMap map;
-  std::vector<DefectPoint> defect;      ///< One per snapshot.
-  fit::DegradationFit defect_law;       ///< d(t − t_FPT) in m.
-  double defect_r_squared = 0;          ///< Of the law against d(t), over the fitted points.
+  std::vector<DefectPoint> defect;  ///< One per snapshot.
+  fit::DegradationFit defect_law;   ///< d(t − t_FPT) in m.
+  double defect_r_squared = 0;      ///< Of the law against d(t), over the fitted points.
   Provenance provenance;
-  std::vector<std::string> notes;       ///< Assumptions, substitutions, warnings.
+  std::vector<std::string> notes;  ///< Assumptions, substitutions, warnings.
 };
 
 /// Runs the whole pipeline. DataError for unusable input (too few snapshots, non-monotonic

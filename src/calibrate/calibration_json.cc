@@ -25,10 +25,14 @@ double NumOf(const json& j) {
 
 const char* KindName(fit::ParameterEstimate::Kind k) {
   switch (k) {
-    case fit::ParameterEstimate::Kind::kFitted: return "fitted";
-    case fit::ParameterEstimate::Kind::kDerived: return "derived";
-    case fit::ParameterEstimate::Kind::kFixed: return "fixed";
-    case fit::ParameterEstimate::Kind::kNoise: return "noise";
+    case fit::ParameterEstimate::Kind::kFitted:
+      return "fitted";
+    case fit::ParameterEstimate::Kind::kDerived:
+      return "derived";
+    case fit::ParameterEstimate::Kind::kFixed:
+      return "fixed";
+    case fit::ParameterEstimate::Kind::kNoise:
+      return "noise";
   }
   return "fitted";
 }
@@ -43,8 +47,11 @@ fit::ParameterEstimate::Kind KindOf(const std::string& s) {
 json FitToJson(const fit::DegradationFit& f, const std::string& time_origin) {
   json params = json::array();
   for (const auto& p : f.params)
-    params.push_back({{"name", p.name}, {"unit", p.unit}, {"kind", KindName(p.kind)},
-                      {"value", Num(p.value)}, {"std_error", Num(p.std_error)},
+    params.push_back({{"name", p.name},
+                      {"unit", p.unit},
+                      {"kind", KindName(p.kind)},
+                      {"value", Num(p.value)},
+                      {"std_error", Num(p.std_error)},
                       {"ci95", {Num(p.ci95_low), Num(p.ci95_high)}}});
   json cov = json::array();
   for (const auto& row : f.covariance) {
@@ -77,8 +84,9 @@ json FitToJson(const fit::DegradationFit& f, const std::string& time_origin) {
 fit::DegradationFit FitFromJson(const json& j) {
   fit::DegradationFit f;
   const std::string law = j.at("law").get<std::string>();
-  f.law = law == fit::DegradationLawName(fit::DegradationLaw::kGebraeel) ? fit::DegradationLaw::kGebraeel
-                                                                        : fit::DegradationLaw::kSeedExponential;
+  f.law = law == fit::DegradationLawName(fit::DegradationLaw::kGebraeel)
+              ? fit::DegradationLaw::kGebraeel
+              : fit::DegradationLaw::kSeedExponential;
   f.has_offset = j.at("has_offset").get<bool>();
   f.amplitude = NumOf(j.at("amplitude"));
   f.rate_per_s = NumOf(j.at("rate_per_s"));
@@ -129,9 +137,12 @@ ingest::BearingGeometry GeometryFromJson(const json& j) {
 }
 
 json ChannelToJson(const ChannelFeatures& c) {
-  return {{"rms_g", Num(c.rms_g)},           {"kurtosis", Num(c.kurtosis)},
-          {"peak_g", Num(c.peak_g)},         {"crest_factor", Num(c.crest_factor)},
-          {"fault_line_hz", Num(c.fault_line_hz)}, {"fault_line_amp_g2", Num(c.fault_line_amp_g2)},
+  return {{"rms_g", Num(c.rms_g)},
+          {"kurtosis", Num(c.kurtosis)},
+          {"peak_g", Num(c.peak_g)},
+          {"crest_factor", Num(c.crest_factor)},
+          {"fault_line_hz", Num(c.fault_line_hz)},
+          {"fault_line_amp_g2", Num(c.fault_line_amp_g2)},
           {"fault_line_snr", Num(c.fault_line_snr)}};
 }
 
@@ -155,79 +166,110 @@ json ToJson(const Calibration& c) {
   for (const auto& s : c.trend.snapshots) {
     json ch = json::object();
     for (const auto& f : s.channels) ch[f.channel] = ChannelToJson(f);
-    snapshots.push_back({{"index", s.index}, {"time_s", s.time_s}, {"file", s.file},
-                         {"sha256", s.sha256}, {"num_samples", s.num_samples}, {"channels", ch}});
+    snapshots.push_back({{"index", s.index},
+                         {"time_s", s.time_s},
+                         {"file", s.file},
+                         {"sha256", s.sha256},
+                         {"num_samples", s.num_samples},
+                         {"channels", ch}});
   }
   json map_points = json::array();
   for (const auto& p : c.map.points)
-    map_points.push_back({{"width_m", p.width_m}, {"depth_m", p.depth_m}, {"rms_g", Num(p.rms_g)},
-                          {"kurtosis", Num(p.kurtosis)}, {"peak_g", Num(p.peak_g)},
+    map_points.push_back({{"width_m", p.width_m},
+                          {"depth_m", p.depth_m},
+                          {"rms_g", Num(p.rms_g)},
+                          {"kurtosis", Num(p.kurtosis)},
+                          {"peak_g", Num(p.peak_g)},
                           {"fault_line_snr", Num(p.fault_line_snr)}});
   json defect = json::array();
   for (const auto& d : c.defect) {
     const double t_rel = d.time_s - c.fpt_time_s;
     const auto band = fit::ConfidenceBand(c.defect_law, t_rel);
-    defect.push_back({{"index", d.index}, {"time_s", d.time_s}, {"width_m", d.width_m},
-                      {"depth_m", d.depth_m}, {"distance", Num(d.distance)},
-                      {"saturated", d.saturated}, {"used_in_fit", d.used_in_fit},
+    defect.push_back({{"index", d.index},
+                      {"time_s", d.time_s},
+                      {"width_m", d.width_m},
+                      {"depth_m", d.depth_m},
+                      {"distance", Num(d.distance)},
+                      {"saturated", d.saturated},
+                      {"used_in_fit", d.used_in_fit},
                       {"fitted_width_m", Num(fit::Evaluate(c.defect_law, t_rel))},
                       {"fitted_ci95_m", {Num(band.first), Num(band.second)}}});
   }
   json inputs = json::array();
-  for (const auto& in : c.provenance.inputs) inputs.push_back({{"path", in.path}, {"sha256", in.sha256}});
+  for (const auto& in : c.provenance.inputs)
+    inputs.push_back({{"path", in.path}, {"sha256", in.sha256}});
   json twin_params = c.map.base;
   const auto& snaps = c.trend.snapshots;
-  return {
-      {"schema_version", kCalibrationSchemaVersion},
-      {"dataset", c.run.dataset},
-      {"run_id", c.run.run_id},
-      {"source", {{"format", ingest::FormatName(c.run.format)}, {"folder", c.run.folder.string()},
-                  {"synthetic", c.run.synthetic}}},
-      {"bearing", GeometryToJson(c.run.bearing)},
-      {"condition", {{"shaft_speed_hz", c.run.condition.shaft_speed_hz},
-                     {"radial_load_n", c.run.condition.radial_load_n}}},
-      {"failed_element", ingest::FaultTypeName(c.run.fault)},
-      {"sampling", {{"sample_rate_hz", c.trend.sample_rate_hz},
-                    {"snapshot_length", c.trend.snapshot_length},
-                    {"num_snapshots", snaps.size()},
-                    {"first_time_s", snaps.empty() ? 0.0 : snaps.front().time_s},
-                    {"last_time_s", snaps.empty() ? 0.0 : snaps.back().time_s}}},
-      {"fault_family", {{"name", c.trend.fault_family}, {"frequency_hz", c.trend.fault_frequency_hz}}},
-      {"health_indicator", {{"feature", "rms"}, {"channel", c.indicator_channel}, {"unit", "g"},
-                            {"healthy_rms_g", c.healthy_rms_g}}},
-      {"fpt", {{"found", c.fpt.found}, {"index", c.fpt.index},
-               {"snapshot", snaps.empty() ? 0 : snaps[c.fpt.index].index},
-               {"time_s", c.fpt_time_s}, {"rule", c.fpt.rule},
-               {"healthy_mean_g", c.fpt.healthy_mean}, {"healthy_std_g", c.fpt.healthy_std},
-               {"threshold_g", c.fpt.threshold}}},
-      {"indicator_law", FitToJson(c.indicator_law, "t = run time - fpt.time_s [s]; y = RMS [m/s^2]")},
-      {"structure", {{"snapshot", c.structure_snapshot},
-                     {"applied", c.structure_applied},
-                     {"result", c.structure ? identify::StructureToJson(*c.structure) : json(nullptr)}}},
-      {"twin_map", {{"twin_channel", c.map.twin_channel},
-                    {"growth_path", {{"width", "geometric grid"},
-                                     {"depth_m", c.map.growth_depth_m},
-                                     {"felt_depth", "min(depth_m, d/2 - sqrt((d/2)^2 - (B/2)^2))"}}},
-                    {"sample_rate_hz", c.map.sample_rate_hz},
-                    {"window_samples", c.map.window_samples},
-                    {"windows", c.map.windows},
-                    {"healthy_deterministic_rms_g", c.map.healthy_deterministic_rms_g},
-                    {"noise_std_g", c.map.noise_std_g},
-                    {"points", map_points},
-                    {"twin_parameters", twin_params}}},
-      {"defect_trajectory", defect},
-      {"degradation_curve", FitToJson(c.defect_law, "t = run time - fpt.time_s [s]; y = defect width [m]")},
-      {"quality", {{"indicator_r_squared", Num(c.indicator_law.r_squared)},
-                   {"indicator_rmse_m_per_s2", Num(c.indicator_law.rmse)},
-                   {"defect_r_squared", Num(c.defect_law.r_squared)},
-                   {"defect_rmse_m", Num(c.defect_law.rmse)}}},
-      {"snapshots", snapshots},
-      {"notes", c.notes},
-      {"provenance", {{"tool", c.provenance.tool}, {"version", c.provenance.version},
-                      {"git_commit", c.provenance.git_commit},
-                      {"command_line", c.provenance.command_line},
-                      {"seed", c.provenance.seed ? json(*c.provenance.seed) : json(nullptr)},
-                      {"inputs", inputs}}}};
+  return {{"schema_version", kCalibrationSchemaVersion},
+          {"dataset", c.run.dataset},
+          {"run_id", c.run.run_id},
+          {"source",
+           {{"format", ingest::FormatName(c.run.format)},
+            {"folder", c.run.folder.string()},
+            {"synthetic", c.run.synthetic}}},
+          {"bearing", GeometryToJson(c.run.bearing)},
+          {"condition",
+           {{"shaft_speed_hz", c.run.condition.shaft_speed_hz},
+            {"radial_load_n", c.run.condition.radial_load_n}}},
+          {"failed_element", ingest::FaultTypeName(c.run.fault)},
+          {"sampling",
+           {{"sample_rate_hz", c.trend.sample_rate_hz},
+            {"snapshot_length", c.trend.snapshot_length},
+            {"num_snapshots", snaps.size()},
+            {"first_time_s", snaps.empty() ? 0.0 : snaps.front().time_s},
+            {"last_time_s", snaps.empty() ? 0.0 : snaps.back().time_s}}},
+          {"fault_family",
+           {{"name", c.trend.fault_family}, {"frequency_hz", c.trend.fault_frequency_hz}}},
+          {"health_indicator",
+           {{"feature", "rms"},
+            {"channel", c.indicator_channel},
+            {"unit", "g"},
+            {"healthy_rms_g", c.healthy_rms_g}}},
+          {"fpt",
+           {{"found", c.fpt.found},
+            {"index", c.fpt.index},
+            {"snapshot", snaps.empty() ? 0 : snaps[c.fpt.index].index},
+            {"time_s", c.fpt_time_s},
+            {"rule", c.fpt.rule},
+            {"healthy_mean_g", c.fpt.healthy_mean},
+            {"healthy_std_g", c.fpt.healthy_std},
+            {"threshold_g", c.fpt.threshold}}},
+          {"indicator_law",
+           FitToJson(c.indicator_law, "t = run time - fpt.time_s [s]; y = RMS [m/s^2]")},
+          {"structure",
+           {{"snapshot", c.structure_snapshot},
+            {"applied", c.structure_applied},
+            {"result", c.structure ? identify::StructureToJson(*c.structure) : json(nullptr)}}},
+          {"twin_map",
+           {{"twin_channel", c.map.twin_channel},
+            {"growth_path",
+             {{"width", "geometric grid"},
+              {"depth_m", c.map.growth_depth_m},
+              {"felt_depth", "min(depth_m, d/2 - sqrt((d/2)^2 - (B/2)^2))"}}},
+            {"sample_rate_hz", c.map.sample_rate_hz},
+            {"window_samples", c.map.window_samples},
+            {"windows", c.map.windows},
+            {"healthy_deterministic_rms_g", c.map.healthy_deterministic_rms_g},
+            {"noise_std_g", c.map.noise_std_g},
+            {"points", map_points},
+            {"twin_parameters", twin_params}}},
+          {"defect_trajectory", defect},
+          {"degradation_curve",
+           FitToJson(c.defect_law, "t = run time - fpt.time_s [s]; y = defect width [m]")},
+          {"quality",
+           {{"indicator_r_squared", Num(c.indicator_law.r_squared)},
+            {"indicator_rmse_m_per_s2", Num(c.indicator_law.rmse)},
+            {"defect_r_squared", Num(c.defect_law.r_squared)},
+            {"defect_rmse_m", Num(c.defect_law.rmse)}}},
+          {"snapshots", snapshots},
+          {"notes", c.notes},
+          {"provenance",
+           {{"tool", c.provenance.tool},
+            {"version", c.provenance.version},
+            {"git_commit", c.provenance.git_commit},
+            {"command_line", c.provenance.command_line},
+            {"seed", c.provenance.seed ? json(*c.provenance.seed) : json(nullptr)},
+            {"inputs", inputs}}}};
 }
 
 std::vector<std::string> ValidateCalibrationSchema(const nlohmann::json& j) {
@@ -238,10 +280,12 @@ std::vector<std::string> ValidateCalibrationSchema(const nlohmann::json& j) {
 Calibration CalibrationFromJson(const json& j, const std::string& source) {
   if (!j.is_object() || !j.contains("schema_version"))
     throw DataError("'" + source + "': not a bearingtwin calibration (no schema_version)");
-  const std::string version = j.at("schema_version").is_string() ? j.at("schema_version").get<std::string>() : "?";
+  const std::string version =
+      j.at("schema_version").is_string() ? j.at("schema_version").get<std::string>() : "?";
   if (version != kCalibrationSchemaVersion && version != kCalibrationSchemaVersion1)
-    throw DataError("'" + source + "': schema_version '" + version + "' is not supported; this build reads '" +
-                    kCalibrationSchemaVersion + "' and '" + kCalibrationSchemaVersion1 + "'");
+    throw DataError("'" + source + "': schema_version '" + version +
+                    "' is not supported; this build reads '" + kCalibrationSchemaVersion +
+                    "' and '" + kCalibrationSchemaVersion1 + "'");
   // The schema cannot say "required from /2 on"; the loader does.
   if (version == kCalibrationSchemaVersion && !j.contains("structure"))
     throw DataError("'" + source + "': missing key \"structure\" (required by " + version + ")");
@@ -267,7 +311,8 @@ Calibration CalibrationFromJson(const json& j, const std::string& source) {
       const json& st = j.at("structure");
       c.structure_snapshot = st.at("snapshot").get<std::string>();
       c.structure_applied = st.at("applied").get<bool>();
-      if (!st.at("result").is_null()) c.structure = identify::StructureFromJson(st.at("result"), source);
+      if (!st.at("result").is_null())
+        c.structure = identify::StructureFromJson(st.at("result"), source);
     }
     c.trend.sample_rate_hz = j.at("sampling").at("sample_rate_hz").get<double>();
     c.trend.snapshot_length = j.at("sampling").at("snapshot_length").get<long>();
@@ -318,26 +363,32 @@ Calibration CalibrationFromJson(const json& j, const std::string& source) {
     c.provenance.command_line = pv.at("command_line").get<std::string>();
     if (!pv.at("seed").is_null()) c.provenance.seed = pv.at("seed").get<std::uint64_t>();
     for (const auto& in : pv.at("inputs"))
-      c.provenance.inputs.push_back({in.at("path").get<std::string>(), in.at("sha256").get<std::string>()});
+      c.provenance.inputs.push_back(
+          {in.at("path").get<std::string>(), in.at("sha256").get<std::string>()});
     for (const auto& n : j.at("notes")) c.notes.push_back(n.get<std::string>());
     // ConfidenceBand reads covariance[i][j] for i, j < num_fitted (at most c0, c1, φ): refuse
     // a matrix of another shape (fuzz_calibration_json, docs/reliability.md finding 8).
-    for (const auto& [key, law] : {std::pair<const char*, const fit::DegradationFit*>{"indicator_law", &c.indicator_law},
-                                   {"degradation_curve", &c.defect_law}}) {
+    for (const auto& [key, law] :
+         {std::pair<const char*, const fit::DegradationFit*>{"indicator_law", &c.indicator_law},
+          {"degradation_curve", &c.defect_law}}) {
       const std::size_t n = static_cast<std::size_t>(std::max(law->num_fitted, 0));
       bool square = law->covariance.empty() || law->covariance.size() == n;
       for (const auto& row : law->covariance) square = square && row.size() == n;
       if (law->num_fitted < 1 || law->num_fitted > 3 || !square)
-        throw DataError("'" + source + "': " + key + ".num_fitted = " + std::to_string(law->num_fitted) +
-                        " with a " + std::to_string(law->covariance.size()) + "-row covariance; need 1 to 3 "
+        throw DataError("'" + source + "': " + key +
+                        ".num_fitted = " + std::to_string(law->num_fitted) + " with a " +
+                        std::to_string(law->covariance.size()) +
+                        "-row covariance; need 1 to 3 "
                         "fitted parameters and a square covariance of that size (or none)");
     }
     // ToJson, generate and the report index snapshots[fpt.index]; refuse what would overrun.
     if (!c.trend.snapshots.empty() && c.fpt.index >= c.trend.snapshots.size())
-      throw DataError("'" + source + "': fpt.index = " + std::to_string(c.fpt.index) + " but there are only " +
-                      std::to_string(c.trend.snapshots.size()) + " snapshots");
+      throw DataError("'" + source + "': fpt.index = " + std::to_string(c.fpt.index) +
+                      " but there are only " + std::to_string(c.trend.snapshots.size()) +
+                      " snapshots");
     if (c.trend.snapshots.empty() && c.fpt.index != 0)
-      throw DataError("'" + source + "': fpt.index = " + std::to_string(c.fpt.index) + " but there are no snapshots");
+      throw DataError("'" + source + "': fpt.index = " + std::to_string(c.fpt.index) +
+                      " but there are no snapshots");
     return c;
   } catch (const json::exception& e) {
     throw DataError("'" + source + "': " + e.what());

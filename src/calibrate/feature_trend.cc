@@ -35,7 +35,8 @@ void RunSource::Validate() const {
 }
 
 void TrendOptions::Validate() const {
-  if (!(band_low_fraction > 0 && band_low_fraction < band_high_fraction && band_high_fraction < 0.5))
+  if (!(band_low_fraction > 0 && band_low_fraction < band_high_fraction &&
+        band_high_fraction < 0.5))
     throw ConfigError("TrendOptions: need 0 < band_low_fraction < band_high_fraction < 0.5");
   if (!(min_fault_periods > 0))
     throw ConfigError("TrendOptions::min_fault_periods = " + std::to_string(min_fault_periods) +
@@ -50,10 +51,14 @@ const ChannelFeatures& SnapshotFeatures::Channel(const std::string& name) const 
 
 std::string FaultFamilyFor(ingest::FaultType fault, std::string* note) {
   switch (fault) {
-    case ingest::FaultType::kOuterRace: return "bpfo";
-    case ingest::FaultType::kInnerRace: return "bpfi";
-    case ingest::FaultType::kBall: return "bsf_2x";
-    case ingest::FaultType::kCage: return "ftf";
+    case ingest::FaultType::kOuterRace:
+      return "bpfo";
+    case ingest::FaultType::kInnerRace:
+      return "bpfi";
+    case ingest::FaultType::kBall:
+      return "bsf_2x";
+    case ingest::FaultType::kCage:
+      return "ftf";
     default:
       if (note)
         *note = std::string("failed element '") + ingest::FaultTypeName(fault) +
@@ -104,8 +109,7 @@ FeatureTrend ExtractFeatureTrend(const RunSource& run, const TrendOptions& optio
   trend.fault_family = FaultFamilyFor(run.fault);
   const signal::FaultFrequencies lines =
       signal::ComputeFaultFrequencies(run.bearing, run.condition.shaft_speed_hz);
-  trend.fault_frequency_hz =
-      signal::FamilyFundamentalHz(lines, FamilyByName(trend.fault_family));
+  trend.fault_frequency_hz = signal::FamilyFundamentalHz(lines, FamilyByName(trend.fault_family));
 
   ingest::ReadOptions ro;
   ro.sample_rate_hz = run.sample_rate_hz;
@@ -118,23 +122,23 @@ FeatureTrend ExtractFeatureTrend(const RunSource& run, const TrendOptions& optio
   long done = 0;
   ingest::ForEachSnapshot(run.folder, run.format, ro,
                           [&](const ingest::SnapshotRef& ref, ingest::Recording&& rec) {
-    rec.bearing = run.bearing;
-    rec.condition = run.condition;
-    for (const auto& w : rec.warnings) warnings.insert(w);
-    SnapshotFeatures s;
-    s.index = ref.index;
-    s.time_s = ref.time_s;
-    s.file = ref.path.filename().string();
-    if (options.checksum_inputs) s.sha256 = Sha256File(ref.path);
-    s.num_samples = static_cast<long>(rec.num_samples());
-    if (trend.sample_rate_hz == 0) trend.sample_rate_hz = rec.sample_rate_hz;
-    s.channels = ComputeChannelFeatures(rec, trend.fault_family, options);
-    lengths.push_back(s.num_samples);
-    trend.snapshots.push_back(std::move(s));
-    progress.Step("calibrate: snapshots read", ++done, total);
-  });
-  if (trend.snapshots.empty())
-    throw DataError("'" + run.folder.string() + "': no snapshots found");
+                            rec.bearing = run.bearing;
+                            rec.condition = run.condition;
+                            for (const auto& w : rec.warnings) warnings.insert(w);
+                            SnapshotFeatures s;
+                            s.index = ref.index;
+                            s.time_s = ref.time_s;
+                            s.file = ref.path.filename().string();
+                            if (options.checksum_inputs) s.sha256 = Sha256File(ref.path);
+                            s.num_samples = static_cast<long>(rec.num_samples());
+                            if (trend.sample_rate_hz == 0)
+                              trend.sample_rate_hz = rec.sample_rate_hz;
+                            s.channels = ComputeChannelFeatures(rec, trend.fault_family, options);
+                            lengths.push_back(s.num_samples);
+                            trend.snapshots.push_back(std::move(s));
+                            progress.Step("calibrate: snapshots read", ++done, total);
+                          });
+  if (trend.snapshots.empty()) throw DataError("'" + run.folder.string() + "': no snapshots found");
   std::nth_element(lengths.begin(), lengths.begin() + lengths.size() / 2, lengths.end());
   trend.snapshot_length = lengths[lengths.size() / 2];
   // Short-snapshot warnings repeat for every file; keep the first few and a count.
@@ -143,7 +147,8 @@ FeatureTrend ExtractFeatureTrend(const RunSource& run, const TrendOptions& optio
     if (kept++ < 3) trend.warnings.push_back(w);
   }
   if (warnings.size() > 3)
-    trend.warnings.push_back("... and " + std::to_string(warnings.size() - 3) + " more reader warnings");
+    trend.warnings.push_back("... and " + std::to_string(warnings.size() - 3) +
+                             " more reader warnings");
   return trend;
 }
 

@@ -28,29 +28,37 @@ std::uint64_t MixSeed(std::uint64_t seed, long index) {
   return z ^ (z >> 31);
 }
 
-std::string OtherChannel(const std::string& c) { return c == "horizontal" ? "vertical" : "horizontal"; }
+std::string OtherChannel(const std::string& c) {
+  return c == "horizontal" ? "vertical" : "horizontal";
+}
 
 }  // namespace
 
 void RunPlan::Validate() const {
   base.Validate();
   if (!(sample_rate_hz > 0)) throw ConfigError("RunPlan::sample_rate_hz must be > 0");
-  if (snapshot_length < 16) throw ConfigError("RunPlan::snapshot_length = " + std::to_string(snapshot_length) + "; must be >= 16");
+  if (snapshot_length < 16)
+    throw ConfigError("RunPlan::snapshot_length = " + std::to_string(snapshot_length) +
+                      "; must be >= 16");
   if (indices.size() != times_s.size() || indices.size() != widths_m.size() || indices.empty())
     throw ConfigError("RunPlan: indices, times_s and widths_m must have the same, non-zero length");
   if (load_line_channel != "horizontal" && load_line_channel != "vertical")
-    throw ConfigError("RunPlan::load_line_channel = '" + load_line_channel + "'; must be horizontal or vertical");
+    throw ConfigError("RunPlan::load_line_channel = '" + load_line_channel +
+                      "'; must be horizontal or vertical");
   if (format != ingest::Format::kXjtu && format != ingest::Format::kFemto)
     throw ConfigError(std::string("twin runs are written in the xjtu or femto format, not '") +
                       ingest::FormatName(format) + "'");
   for (double w : widths_m)
-    if (!(w >= 0) || !std::isfinite(w)) throw ConfigError("RunPlan::widths_m holds a negative or non-finite width");
+    if (!(w >= 0) || !std::isfinite(w))
+      throw ConfigError("RunPlan::widths_m holds a negative or non-finite width");
 }
 
 std::string SnapshotFileName(ingest::Format format, long index) {
   char buf[64];
-  if (format == ingest::Format::kFemto) std::snprintf(buf, sizeof buf, "acc_%05ld.csv", index);
-  else std::snprintf(buf, sizeof buf, "%ld.csv", index);
+  if (format == ingest::Format::kFemto)
+    std::snprintf(buf, sizeof buf, "acc_%05ld.csv", index);
+  else
+    std::snprintf(buf, sizeof buf, "%ld.csv", index);
   return buf;
 }
 
@@ -104,7 +112,8 @@ void WriteTwinRun(const RunPlan& plan, const std::filesystem::path& out_dir, std
           c.samples.resize(static_cast<std::size_t>(plan.snapshot_length), 0.0);
           rec.channels.push_back(std::move(c));
         }
-        ingest::WriteRecording(out_dir / SnapshotFileName(plan.format, plan.indices[k]), rec, plan.format);
+        ingest::WriteRecording(out_dir / SnapshotFileName(plan.format, plan.indices[k]), rec,
+                               plan.format);
         std::lock_guard<std::mutex> lock(mu);
         if (visit) visit(k, rec);
         progress.Step("twin snapshots written", ++done, static_cast<long>(n));
@@ -126,7 +135,8 @@ void WriteTwinRun(const RunPlan& plan, const std::filesystem::path& out_dir, std
 void GenerateOptions::Validate() const {
   if (out_dir.empty()) throw ConfigError("GenerateOptions::out_dir is empty; give --out DIR");
   if (threads < 1 || threads > 64)
-    throw ConfigError("GenerateOptions::threads = " + std::to_string(threads) + "; must be in [1, 64]");
+    throw ConfigError("GenerateOptions::threads = " + std::to_string(threads) +
+                      "; must be in [1, 64]");
 }
 
 TrendComparison Generate(const Calibration& c, const GenerateOptions& options,
@@ -141,13 +151,15 @@ TrendComparison Generate(const Calibration& c, const GenerateOptions& options,
   plan.sample_rate_hz = c.trend.sample_rate_hz;
   plan.snapshot_length = c.trend.snapshot_length;
   plan.format = c.run.format;
-  plan.load_line_channel = c.map.twin_channel == "vertical" ? c.indicator_channel : OtherChannel(c.indicator_channel);
+  plan.load_line_channel =
+      c.map.twin_channel == "vertical" ? c.indicator_channel : OtherChannel(c.indicator_channel);
   const double max_width = c.map.points.empty() ? 0.0 : c.map.points.back().width_m;
   for (const auto& s : snaps) {
     plan.indices.push_back(s.index);
     plan.times_s.push_back(s.time_s);
     // Healthy before the FPT, as calibrate assumes when it sets the noise from that stage.
-    plan.widths_m.push_back(s.time_s < c.fpt_time_s ? 0.0 : std::min(DefectWidthAt(c, s.time_s), max_width));
+    plan.widths_m.push_back(
+        s.time_s < c.fpt_time_s ? 0.0 : std::min(DefectWidthAt(c, s.time_s), max_width));
   }
   TrendComparison cmp;
   cmp.channel = c.indicator_channel;
@@ -162,26 +174,30 @@ TrendComparison Generate(const Calibration& c, const GenerateOptions& options,
   to.checksum_inputs = false;
   WriteTwinRun(plan, options.out_dir, options.seed, options.threads, progress,
                [&](std::size_t k, const ingest::Recording& rec) {
-    ingest::Recording r = rec;
-    r.bearing = c.run.bearing;
-    r.condition = c.run.condition;
-    const std::size_t ch = r.ChannelIndex(c.indicator_channel);
-    ingest::Recording one = r;
-    one.channels = {r.channels[ch]};
-    const ChannelFeatures f = ComputeChannelFeatures(one, c.trend.fault_family, to).front();
-    const ChannelFeatures& m = snaps[k].Channel(c.indicator_channel);
-    cmp.time_s[k] = snaps[k].time_s;
-    cmp.rms_twin_g[k] = f.rms_g;
-    cmp.rms_measured_g[k] = m.rms_g;
-    cmp.kurtosis_twin[k] = f.kurtosis;
-    cmp.kurtosis_measured[k] = m.kurtosis;
-  });
+                 ingest::Recording r = rec;
+                 r.bearing = c.run.bearing;
+                 r.condition = c.run.condition;
+                 const std::size_t ch = r.ChannelIndex(c.indicator_channel);
+                 ingest::Recording one = r;
+                 one.channels = {r.channels[ch]};
+                 const ChannelFeatures f =
+                     ComputeChannelFeatures(one, c.trend.fault_family, to).front();
+                 const ChannelFeatures& m = snaps[k].Channel(c.indicator_channel);
+                 cmp.time_s[k] = snaps[k].time_s;
+                 cmp.rms_twin_g[k] = f.rms_g;
+                 cmp.rms_measured_g[k] = m.rms_g;
+                 cmp.kurtosis_twin[k] = f.kurtosis;
+                 cmp.kurtosis_measured[k] = m.kurtosis;
+               });
   double e = 0, ed = 0, ek = 0, kt = 0, km = 0;
   int nd = 0;
   for (std::size_t k = 0; k < n; ++k) {
     const double rel = std::fabs(cmp.rms_twin_g[k] - cmp.rms_measured_g[k]) / cmp.rms_measured_g[k];
     e += rel;
-    if (k >= c.fpt.index) { ed += rel; ++nd; }
+    if (k >= c.fpt.index) {
+      ed += rel;
+      ++nd;
+    }
     ek += std::fabs(cmp.kurtosis_twin[k] - cmp.kurtosis_measured[k]);
     kt += cmp.kurtosis_twin[k];
     km += cmp.kurtosis_measured[k];

@@ -18,9 +18,9 @@ namespace bt::calibrate {
 
 /// What to simulate for each snapshot of a run.
 struct RunPlan {
-  twin::TwinParameters base;        ///< Condition and noise; no defect.
-  std::string fault_family;         ///< FaultFamilyFor() name: where the defect sits.
-  double growth_depth_m = 1.0e-3;   ///< GrowthPath::depth_m.
+  twin::TwinParameters base;       ///< Condition and noise; no defect.
+  std::string fault_family;        ///< FaultFamilyFor() name: where the defect sits.
+  double growth_depth_m = 1.0e-3;  ///< GrowthPath::depth_m.
   double sample_rate_hz = 25600;
   long snapshot_length = 32768;
   double settle_s = 0.08;
@@ -28,9 +28,9 @@ struct RunPlan {
   /// The file channel that carries the twin's load-line axis (its "vertical"); the other file
   /// channel carries the twin's other axis. XJTU-SY loads horizontally: "horizontal".
   std::string load_line_channel = "horizontal";
-  std::vector<long> indices;        ///< Snapshot numbers (file names).
-  std::vector<double> times_s;      ///< Run-relative start times.
-  std::vector<double> widths_m;     ///< Defect width per snapshot (0 = healthy).
+  std::vector<long> indices;     ///< Snapshot numbers (file names).
+  std::vector<double> times_s;   ///< Run-relative start times.
+  std::vector<double> widths_m;  ///< Defect width per snapshot (0 = healthy).
   void Validate() const;
 };
 
@@ -53,8 +53,8 @@ struct GenerateOptions {
 };
 
 struct TrendComparison {
-  std::string channel;               ///< The indicator channel.
-  double rms_mean_abs_error_pct = 0; ///< mean |RMS_twin − RMS_meas| / RMS_meas over snapshots.
+  std::string channel;                ///< The indicator channel.
+  double rms_mean_abs_error_pct = 0;  ///< mean |RMS_twin − RMS_meas| / RMS_meas over snapshots.
   double rms_degradation_error_pct = 0;  ///< The same from the FPT on.
   double kurtosis_mean_abs_error = 0;
   double kurtosis_twin_mean = 0, kurtosis_measured_mean = 0;
@@ -82,7 +82,7 @@ struct SyntheticRun {
   double onset_s = 120 * 60;
   double initial_width_m = 0.3e-3;
   double rate_per_s = 2.0e-4;
-  double max_width_m = 6.0e-3;      ///< Growth stops here.
+  double max_width_m = 6.0e-3;  ///< Growth stops here.
   double noise_std_g = 0.5;
   double growth_depth_m = 1.0e-3;
   /// Effects in the generated data that a calibration of it is not told about (tests of

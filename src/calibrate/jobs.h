@@ -15,21 +15,21 @@ namespace bt::calibrate {
 
 struct CalibrateJob {
   // Either a catalog run...
-  std::string dataset;                 ///< "xjtu", "femto", "ims"; "" with `folder`.
-  std::string run_id;                  ///< "2_5", "1_2".
+  std::string dataset;  ///< "xjtu", "femto", "ims"; "" with `folder`.
+  std::string run_id;   ///< "2_5", "1_2".
   std::optional<std::filesystem::path> data_root;
   // ...or a plain folder of snapshots.
   std::filesystem::path folder;
-  std::string format;                  ///< "xjtu" | "femto" | "ims".
-  std::string bearing;                 ///< Catalog bearing id.
+  std::string format;   ///< "xjtu" | "femto" | "ims".
+  std::string bearing;  ///< Catalog bearing id.
   double rpm = 0;
   double load_n = 0;
   std::string fault = "outer";
   // Outputs.
-  std::filesystem::path out;           ///< "" = results/<dataset>_<run>.json.
-  std::filesystem::path report_dir;    ///< "" = no report.
+  std::filesystem::path out;         ///< "" = results/<dataset>_<run>.json.
+  std::filesystem::path report_dir;  ///< "" = no report.
   bool quiet = false;
-  bool print_summary = true;           ///< The result lines on stdout (fleet runs: off).
+  bool print_summary = true;  ///< The result lines on stdout (fleet runs: off).
   /// When the catalog run's data are absent: show the job on a twin-generated run (true), or
   /// stop with the missing-data error (false).
   bool synthetic_if_missing = true;

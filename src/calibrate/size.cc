@@ -70,8 +70,8 @@ struct SegmentFeatures {
   LogVec Log() const { return {{SafeLog(band_rms), SafeLog(band_kurt2 + 2), SafeLog(snr)}}; }
 };
 
-SegmentFeatures MeasureSegment(std::span<const double> seg, double fs_hz, double low_hz, double high_hz,
-                               double fault_hz) {
+SegmentFeatures MeasureSegment(std::span<const double> seg, double fs_hz, double low_hz,
+                               double high_hz, double fault_hz) {
   signal::EnvelopeOptions eo;
   eo.band_low_hz = low_hz;
   eo.band_high_hz = high_hz;
@@ -92,16 +92,18 @@ SegmentFeatures MeasureSegment(std::span<const double> seg, double fs_hz, double
   return f;
 }
 
-std::vector<SegmentFeatures> MeasureSegments(const std::vector<double>& x, double fs_hz, long length,
-                                             double low_hz, double high_hz, double fault_hz) {
+std::vector<SegmentFeatures> MeasureSegments(const std::vector<double>& x, double fs_hz,
+                                             long length, double low_hz, double high_hz,
+                                             double fault_hz) {
   std::vector<SegmentFeatures> out;
   for (std::size_t a = 0; a + length <= x.size(); a += length)
-    out.push_back(MeasureSegment(std::span<const double>(x).subspan(a, length), fs_hz, low_hz, high_hz,
-                                 fault_hz));
+    out.push_back(MeasureSegment(std::span<const double>(x).subspan(a, length), fs_hz, low_hz,
+                                 high_hz, fault_hz));
   return out;
 }
 
-SizeFeatures Summarise(const std::vector<SegmentFeatures>& segs, const std::vector<double>& x, double fs_hz) {
+SizeFeatures Summarise(const std::vector<SegmentFeatures>& segs, const std::vector<double>& x,
+                       double fs_hz) {
   std::vector<double> r, k, s;
   for (const auto& f : segs) {
     r.push_back(f.band_rms);
@@ -113,7 +115,8 @@ SizeFeatures Summarise(const std::vector<SegmentFeatures>& segs, const std::vect
   out.band_kurtosis = Median(k);
   out.fault_line_snr = Median(s);
   out.kurtosis = signal::ComputeTimeStats(x).kurtosis;
-  out.band_energy_share = identify::BandEnergyShares(x, fs_hz, {0.0, fs_hz / 6, fs_hz / 3, fs_hz / 2 + 1});
+  out.band_energy_share =
+      identify::BandEnergyShares(x, fs_hz, {0.0, fs_hz / 6, fs_hz / 3, fs_hz / 2 + 1});
   return out;
 }
 
@@ -145,7 +148,8 @@ LogVec MedianLog(const std::vector<LogVec>& segs, const std::vector<std::size_t>
 
 // Grid index position (fractional, in [0, n−1]) whose PCHIP-interpolated twin features are
 // nearest to `measured` in the scaled distance.
-double NearestOnGrid(const std::vector<LogVec>& grid, const LogVec& measured, const double scale[3]) {
+double NearestOnGrid(const std::vector<LogVec>& grid, const LogVec& measured,
+                     const double scale[3]) {
   const int n = static_cast<int>(grid.size());
   std::vector<double> slopes[3];
   for (int d = 0; d < 3; ++d) {
@@ -162,7 +166,8 @@ double NearestOnGrid(const std::vector<LogVec>& grid, const LogVec& measured, co
       double num = 0;
       int used = 0;
       for (int d = 0; d < 3; ++d) {
-        const double t = internal::Hermite(grid[j].v[d], grid[j + 1].v[d], slopes[d][j], slopes[d][j + 1], u);
+        const double t =
+            internal::Hermite(grid[j].v[d], grid[j + 1].v[d], slopes[d][j], slopes[d][j + 1], u);
         if (!std::isfinite(t) || !std::isfinite(measured.v[d])) continue;
         const double z = (measured.v[d] - t) / scale[d];
         num += z * z;
@@ -186,10 +191,14 @@ double WidthAt(const std::vector<double>& widths, double pos) {
 
 std::string FaultName(ingest::FaultType f) {
   switch (f) {
-    case ingest::FaultType::kOuterRace: return "outer";
-    case ingest::FaultType::kInnerRace: return "inner";
-    case ingest::FaultType::kBall: return "ball";
-    default: return "";
+    case ingest::FaultType::kOuterRace:
+      return "outer";
+    case ingest::FaultType::kInnerRace:
+      return "inner";
+    case ingest::FaultType::kBall:
+      return "ball";
+    default:
+      return "";
   }
 }
 
@@ -224,7 +233,9 @@ SizeResult EstimateDefectSize(const std::vector<double>& x, double fs_hz, twin::
   r.fault_family = FaultFamilyFor(fault);
   const signal::FaultFrequencies ff =
       signal::ComputeFaultFrequencies(base.geometry, base.operating.shaft_speed_hz);
-  r.fault_frequency_hz = r.fault_family == "bpfo" ? ff.bpfo_hz : r.fault_family == "bpfi" ? ff.bpfi_hz : ff.bsf_2x_hz;
+  r.fault_frequency_hz = r.fault_family == "bpfo"   ? ff.bpfo_hz
+                         : r.fault_family == "bpfi" ? ff.bpfi_hz
+                                                    : ff.bsf_2x_hz;
   const double f = r.fault_frequency_hz;
   const long length = std::lround(options.segment_periods * fs_hz / f);
   if (static_cast<long>(x.size()) < 2 * length)
@@ -239,13 +250,17 @@ SizeResult EstimateDefectSize(const std::vector<double>& x, double fs_hz, twin::
   r.structure = identify::IdentifyStructure(x, fs_hz, so);
   progress.Report("size: resonance " + F(r.structure.resonance_hz) + " Hz, damping " +
                   F(r.structure.damping_ratio, 3) + ", band " + F(r.structure.band_low_hz) + "–" +
-                  F(r.structure.band_high_hz) + " Hz, noise floor " + F(r.structure.noise_std_g, 3) + " g");
+                  F(r.structure.band_high_hz) + " Hz, noise floor " +
+                  F(r.structure.noise_std_g, 3) + " g");
   // Sized anyway (the features are still compared in that band), but said.
   if (!r.structure.identified)
     r.notes.push_back("the record shows no clear resonance (fit at " + F(r.structure.resonance_hz) +
                       " Hz, ζ " + F(r.structure.damping_ratio, 3) + ", peak/floor " +
-                      F(r.structure.peak_to_floor, 3) + (r.structure.resonance_at_search_edge ? ", on the edge of "
-                      "its search range" : "") + "): the estimate rests on a guessed structure");
+                      F(r.structure.peak_to_floor, 3) +
+                      (r.structure.resonance_at_search_edge ? ", on the edge of "
+                                                              "its search range"
+                                                            : "") +
+                      "): the estimate rests on a guessed structure");
   base.defect.location = twin::DefectLocation::kNone;
   identify::ApplyStructure(r.structure, &base);
   const double lo = r.structure.band_low_hz, hi = r.structure.band_high_hz;
@@ -262,7 +277,8 @@ SizeResult EstimateDefectSize(const std::vector<double>& x, double fs_hz, twin::
     std::vector<double> v, dev;
     for (const auto& l : mlog) v.push_back(l.v[d]);
     const double m = Median(v);
-    for (double e : v) if (std::isfinite(e)) dev.push_back(std::fabs(e - m));
+    for (double e : v)
+      if (std::isfinite(e)) dev.push_back(std::fabs(e - m));
     const double spread = 1.4826 * Median(dev);
     scale[d] = std::isfinite(spread) ? std::max(spread, floors[d]) : floors[d];
   }
@@ -270,12 +286,13 @@ SizeResult EstimateDefectSize(const std::vector<double>& x, double fs_hz, twin::
   // 3. The twin over the width grid.
   std::vector<double> widths;
   for (int i = 0; i < options.num_widths; ++i)
-    widths.push_back(options.min_width_m *
-                     std::pow(options.max_width_m / options.min_width_m, double(i) / (options.num_widths - 1)));
+    widths.push_back(options.min_width_m * std::pow(options.max_width_m / options.min_width_m,
+                                                    double(i) / (options.num_widths - 1)));
   widths.erase(std::remove_if(widths.begin(), widths.end(),
                               [&](double w) { return w >= 0.95 * base.geometry.ball_diameter_m; }),
                widths.end());
-  if (widths.size() < 3) throw ConfigError("size: fewer than 3 grid widths lie below 0.95 × the ball diameter");
+  if (widths.size() < 3)
+    throw ConfigError("size: fewer than 3 grid widths lie below 0.95 × the ball diameter");
   auto simulate = [&](double width_m, std::uint64_t seed) {
     twin::TwinParameters p = base;
     p.defect.location = DefectLocationFor(r.fault_family);
@@ -287,7 +304,8 @@ SizeResult EstimateDefectSize(const std::vector<double>& x, double fs_hz, twin::
     sim.discard_s = options.settle_s;
     sim.seed = seed;
     const ingest::Recording rec = twin::Simulate(p, sim);
-    return rec.channels[rec.ChannelIndex("vertical")].samples;  // The load line (docs/calibration.md).
+    return rec.channels[rec.ChannelIndex("vertical")]
+        .samples;  // The load line (docs/calibration.md).
   };
   // Every (width, replicate) twin is independent (seed from both, never the thread): they run
   // on options.jobs threads into their own slots and are gathered in order below.
@@ -335,7 +353,8 @@ SizeResult EstimateDefectSize(const std::vector<double>& x, double fs_hz, twin::
   std::mt19937_64 rng(options.seed);
   auto resample = [&](std::size_t n) {
     std::vector<std::size_t> v(n);
-    for (auto& i : v) i = static_cast<std::size_t>(rng() % n);  // Portable, unlike the distributions.
+    for (auto& i : v)
+      i = static_cast<std::size_t>(rng() % n);  // Portable, unlike the distributions.
     return v;
   };
   std::vector<double> boot;
@@ -348,8 +367,9 @@ SizeResult EstimateDefectSize(const std::vector<double>& x, double fs_hz, twin::
   r.lower95_m = std::min(r.defect_width_m, Percentile(boot, 0.025));
   r.upper95_m = std::max(r.defect_width_m, Percentile(boot, 0.975));
   if (r.saturated)
-    r.notes.push_back("the estimate lies at an end of the width grid (" + F(widths.front() * 1e3) + "–" +
-                      F(widths.back() * 1e3) + " mm): the twin does not reach the measured features "
+    r.notes.push_back("the estimate lies at an end of the width grid (" + F(widths.front() * 1e3) +
+                      "–" + F(widths.back() * 1e3) +
+                      " mm): the twin does not reach the measured features "
                       "inside it");
 
   // 5. The twin at the estimate, for the comparison and the level check.
@@ -368,11 +388,12 @@ SizeResult EstimateDefectSize(const std::vector<double>& x, double fs_hz, twin::
     sim.discard_s = options.settle_s;
     sim.seed = options.seed + 999;
     const ingest::Recording rec = twin::Simulate(p, sim);
-    r.level_match_gain = identify::MatchBandGain(rec.channels[rec.ChannelIndex("vertical")].samples, x,
-                                                 fs_hz, lo, hi, r.structure.noise_std_g);
+    r.level_match_gain = identify::MatchBandGain(rec.channels[rec.ChannelIndex("vertical")].samples,
+                                                 x, fs_hz, lo, hi, r.structure.noise_std_g);
   }
-  progress.Report("size: defect width " + F(r.defect_width_m * 1e3) + " mm, 95% [" + F(r.lower95_m * 1e3) +
-                  ", " + F(r.upper95_m * 1e3) + "] mm; level-match gain " + F(r.level_match_gain));
+  progress.Report("size: defect width " + F(r.defect_width_m * 1e3) + " mm, 95% [" +
+                  F(r.lower95_m * 1e3) + ", " + F(r.upper95_m * 1e3) + "] mm; level-match gain " +
+                  F(r.level_match_gain));
   return r;
 }
 
@@ -389,7 +410,8 @@ nlohmann::json SizeToJson(const SizeResult& r, const Provenance& pv) {
   const auto& s = r.structure;
   json grid = json::array();
   for (const auto& g : r.grid)
-    grid.push_back({{"width_mm", g.width_m * 1e3}, {"felt_depth_mm", g.felt_depth_m * 1e3},
+    grid.push_back({{"width_mm", g.width_m * 1e3},
+                    {"felt_depth_mm", g.felt_depth_m * 1e3},
                     {"twin", features(g.twin)}});
   json inputs = json::array();
   for (const auto& in : pv.inputs) inputs.push_back({{"path", in.path}, {"sha256", in.sha256}});
@@ -411,9 +433,13 @@ nlohmann::json SizeToJson(const SizeResult& r, const Provenance& pv) {
       {"twin_at_estimate", features(r.twin_at_estimate)},
       {"grid", grid},
       {"notes", r.notes},
-      {"provenance", {{"tool", pv.tool}, {"version", pv.version}, {"git_commit", pv.git_commit},
-                      {"command_line", pv.command_line},
-                      {"seed", pv.seed ? json(*pv.seed) : json(nullptr)}, {"inputs", inputs}}},
+      {"provenance",
+       {{"tool", pv.tool},
+        {"version", pv.version},
+        {"git_commit", pv.git_commit},
+        {"command_line", pv.command_line},
+        {"seed", pv.seed ? json(*pv.seed) : json(nullptr)},
+        {"inputs", inputs}}},
   };
 }
 
@@ -439,7 +465,8 @@ SizeResult RunSizeJob(const SizeJob& job) {
     if (rpm == 0) rpm = spec.condition.shaft_speed_hz * 60;  // Replaced by the file's own below.
   } else {
     if (job.file.empty()) throw ConfigError("give --dataset NAME RECORD or --file F");
-    if (job.format.empty()) throw ConfigError("--file needs --format (cwru, xjtu, femto, ims, paderborn)");
+    if (job.format.empty())
+      throw ConfigError("--file needs --format (cwru, xjtu, femto, ims, paderborn)");
     if (job.bearing.empty()) throw ConfigError("--file needs --bearing (one of the catalog ids)");
     if (job.fault.empty()) throw ConfigError("--file needs --fault (outer, inner or ball)");
     file = job.file;
@@ -450,7 +477,8 @@ SizeResult RunSizeJob(const SizeJob& job) {
   }
   if (!job.fault.empty()) fault = ingest::ParseFaultType(job.fault);
   if (fault == ingest::FaultType::kNone || fault == ingest::FaultType::kUnknown)
-    throw ConfigError("'" + file.string() + "': the record is listed as healthy or its fault is unknown; "
+    throw ConfigError("'" + file.string() +
+                      "': the record is listed as healthy or its fault is unknown; "
                       "give --fault outer, inner or ball");
 
   ingest::ReadOptions ro;
@@ -459,7 +487,8 @@ SizeResult RunSizeJob(const SizeJob& job) {
   if (rec.channels.empty()) throw DataError("'" + file.string() + "': no channel to size");
   const ingest::Channel& ch = rec.channels.front();
   if (job.rpm == 0 && rec.condition.shaft_speed_hz > 0) rpm = rec.condition.shaft_speed_hz * 60;
-  if (!(rpm > 0)) throw DataError("'" + file.string() + "': no shaft speed in the file; give --rpm");
+  if (!(rpm > 0))
+    throw DataError("'" + file.string() + "': no shaft speed in the file; give --rpm");
 
   RunSource run;
   run.bearing = bearing;
@@ -477,10 +506,11 @@ SizeResult RunSizeJob(const SizeJob& job) {
     notes.push_back("no radial load given or recorded: assumed " + F(base.operating.radial_load_n) +
                     " N, the load of the '" + set + "' parameter set (docs/size.md)");
   }
-  progress.Report("size: '" + file.string() + "' channel " + ch.name + ", " + F(rec.sample_rate_hz, 6) +
-                  " Hz, " + F(rpm, 6) + " rpm, load " + F(base.operating.radial_load_n) + " N, fault " +
-                  ingest::FaultTypeName(fault));
-  SizeResult r = EstimateDefectSize(ch.samples, rec.sample_rate_hz, base, fault, job.options, progress);
+  progress.Report("size: '" + file.string() + "' channel " + ch.name + ", " +
+                  F(rec.sample_rate_hz, 6) + " Hz, " + F(rpm, 6) + " rpm, load " +
+                  F(base.operating.radial_load_n) + " N, fault " + ingest::FaultTypeName(fault));
+  SizeResult r =
+      EstimateDefectSize(ch.samples, rec.sample_rate_hz, base, fault, job.options, progress);
   r.notes.insert(r.notes.begin(), notes.begin(), notes.end());
 
   Provenance pv;
@@ -515,11 +545,18 @@ void WriteSizeReport(const SizeResult& r, const Provenance& provenance,
   }
   const double w0 = twin_rms.x.empty() ? 0.0 : twin_rms.x.front();
   const double w1 = twin_rms.x.empty() ? 1.0 : twin_rms.x.back();
-  PlotSeries meas_rms{"measured band RMS [g]", {w0, w1}, {r.measured.band_rms_g, r.measured.band_rms_g},
-                      "#d62728", false, true};
-  PlotSeries meas_snr{"measured fault-line SNR / 10", {w0, w1},
-                      {r.measured.fault_line_snr / 10, r.measured.fault_line_snr / 10}, "#2ca02c",
-                      false, true};
+  PlotSeries meas_rms{"measured band RMS [g]",
+                      {w0, w1},
+                      {r.measured.band_rms_g, r.measured.band_rms_g},
+                      "#d62728",
+                      false,
+                      true};
+  PlotSeries meas_snr{"measured fault-line SNR / 10",
+                      {w0, w1},
+                      {r.measured.fault_line_snr / 10, r.measured.fault_line_snr / 10},
+                      "#2ca02c",
+                      false,
+                      true};
   PlotOptions o;
   o.title = "Twin size response in the identified band (" + r.fault + " defect)";
   o.x_label = "defect width [mm]";
@@ -530,11 +567,12 @@ void WriteSizeReport(const SizeResult& r, const Provenance& provenance,
                   RenderSvgPlot({twin_rms, meas_rms, twin_snr, meas_snr}, {}, o));
 
   std::ostringstream md;
-  md << "# Size report: " << r.fault << " defect, " << r.fault_family << " " << F(r.fault_frequency_hz)
-     << " Hz\n\n"
+  md << "# Size report: " << r.fault << " defect, " << r.fault_family << " "
+     << F(r.fault_frequency_hz) << " Hz\n\n"
      << "| item | value |\n|---|---|\n"
-     << "| defect width | " << F(r.defect_width_m * 1e3) << " mm, 95% [" << F(r.lower95_m * 1e3) << ", "
-     << F(r.upper95_m * 1e3) << "] mm" << (r.saturated ? " (at the grid's end)" : "") << " |\n"
+     << "| defect width | " << F(r.defect_width_m * 1e3) << " mm, 95% [" << F(r.lower95_m * 1e3)
+     << ", " << F(r.upper95_m * 1e3) << "] mm" << (r.saturated ? " (at the grid's end)" : "")
+     << " |\n"
      << "| structure | resonance " << F(r.structure.resonance_hz) << " Hz, damping "
      << F(r.structure.damping_ratio, 3) << ", noise floor " << F(r.structure.noise_std_g, 3) << " g"
      << (r.structure.identified ? "" : " (not identified: defaults kept)") << " |\n"
@@ -545,14 +583,15 @@ void WriteSizeReport(const SizeResult& r, const Provenance& provenance,
      << "| measured | " << F(r.measured.band_rms_g) << " | " << F(r.measured.band_kurtosis) << " | "
      << F(r.measured.fault_line_snr) << " | " << F(r.measured.kurtosis) << " |\n"
      << "| twin at the estimate | " << F(r.twin_at_estimate.band_rms_g) << " | "
-     << F(r.twin_at_estimate.band_kurtosis) << " | " << F(r.twin_at_estimate.fault_line_snr) << " | "
-     << F(r.twin_at_estimate.kurtosis) << " |\n\n"
+     << F(r.twin_at_estimate.band_kurtosis) << " | " << F(r.twin_at_estimate.fault_line_snr)
+     << " | " << F(r.twin_at_estimate.kurtosis) << " |\n\n"
      << "## Twin size response\n\n![size response](size_response.svg)\n\n"
      << "| width [mm] | felt depth [µm] | band RMS [g] | band kurtosis | fault-line SNR |\n"
      << "|---|---|---|---|---|\n";
   for (const SizeGridPoint& p : r.grid)
-    md << "| " << F(p.width_m * 1e3) << " | " << F(p.felt_depth_m * 1e6) << " | " << F(p.twin.band_rms_g)
-       << " | " << F(p.twin.band_kurtosis) << " | " << F(p.twin.fault_line_snr) << " |\n";
+    md << "| " << F(p.width_m * 1e3) << " | " << F(p.felt_depth_m * 1e6) << " | "
+       << F(p.twin.band_rms_g) << " | " << F(p.twin.band_kurtosis) << " | "
+       << F(p.twin.fault_line_snr) << " |\n";
   if (!r.notes.empty()) {
     md << "\n## Notes\n\n";
     for (const auto& n : r.notes) md << "- " << n << "\n";

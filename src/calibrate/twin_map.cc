@@ -46,7 +46,8 @@ double Median(std::vector<double> v) {
 double RobustSpread(const std::vector<double>& v) {
   const double m = Median(v);
   std::vector<double> dev;
-  for (double x : v) if (std::isfinite(x)) dev.push_back(std::fabs(x - m));
+  for (double x : v)
+    if (std::isfinite(x)) dev.push_back(std::fabs(x - m));
   return 1.4826 * Median(dev);
 }
 
@@ -75,11 +76,13 @@ void TwinMapOptions::Validate() const {
     throw ConfigError("TwinMapOptions::twin_channel = '" + twin_channel +
                       "'; must be 'vertical' or 'horizontal'");
   if (!(min_simulated_s > 0))
-    throw ConfigError("TwinMapOptions::min_simulated_s = " + std::to_string(min_simulated_s) + "; must be > 0");
+    throw ConfigError("TwinMapOptions::min_simulated_s = " + std::to_string(min_simulated_s) +
+                      "; must be > 0");
   if (!(settle_s >= 0))
     throw ConfigError("TwinMapOptions::settle_s = " + std::to_string(settle_s) + "; must be >= 0");
   if (jobs < 0 || jobs > 1024)
-    throw ConfigError("TwinMapOptions::jobs = " + std::to_string(jobs) + "; must be in [0, 1024] (0: every core)");
+    throw ConfigError("TwinMapOptions::jobs = " + std::to_string(jobs) +
+                      "; must be in [0, 1024] (0: every core)");
 }
 
 void InversionWeights::Validate() const {
@@ -102,7 +105,8 @@ twin::TwinParameters TwinParametersForRun(const RunSource& run, std::vector<std:
     p = twin::DefaultTwinParameters("6205");
     p.contact.ball_stiffness_n_per_m1_5 = 0;  // Harris, from this bearing's geometry.
     if (notes)
-      notes->push_back("bearing '" + id + "' has no twin parameter set: the 6205 structure "
+      notes->push_back("bearing '" + id +
+                       "' has no twin parameter set: the 6205 structure "
                        "(Ruan et al.) is used with this bearing's geometry and K_b from Harris");
   }
   p.geometry = run.bearing;
@@ -176,8 +180,13 @@ TwinMap BuildTwinMap(twin::TwinParameters base, double fs_hz, long window_sample
       ls.push_back(SafeLog(f.fault_line_snr));
     }
     auto mean = [](const std::vector<double>& v) {
-      double s = 0; int n = 0;
-      for (double x : v) if (std::isfinite(x)) { s += x; ++n; }
+      double s = 0;
+      int n = 0;
+      for (double x : v)
+        if (std::isfinite(x)) {
+          s += x;
+          ++n;
+        }
       return n ? s / n : kNaN;
     };
     TwinMapPoint pt;
@@ -239,8 +248,10 @@ TwinMap BuildTwinMap(twin::TwinParameters base, double fs_hz, long window_sample
   auto peak_of = [](const std::vector<TwinMapPoint>& pts) {
     std::size_t peak = 0;
     for (std::size_t j = 1; j < pts.size(); ++j) {
-      if (pts[j].rms_g > pts[peak].rms_g) peak = j;
-      else if (pts[j].rms_g < 0.9 * pts[peak].rms_g) break;
+      if (pts[j].rms_g > pts[peak].rms_g)
+        peak = j;
+      else if (pts[j].rms_g < 0.9 * pts[peak].rms_g)
+        break;
     }
     return std::max<std::size_t>(peak, 1);
   };
@@ -271,7 +282,9 @@ FeatureScales HealthyScales(const std::vector<ChannelFeatures>& healthy) {
   }
   FeatureScales floor;  // The defaults are the floors.
   FeatureScales out;
-  auto pick = [](double spread, double fl) { return std::isfinite(spread) ? std::max(spread, fl) : fl; };
+  auto pick = [](double spread, double fl) {
+    return std::isfinite(spread) ? std::max(spread, fl) : fl;
+  };
   out.log_rms = pick(RobustSpread(r), floor.log_rms);
   out.log_peak = pick(RobustSpread(p), floor.log_peak);
   out.log_kurtosis = pick(RobustSpread(k), floor.log_kurtosis);
@@ -285,7 +298,8 @@ Inversion InvertFeatures(const TwinMap& map, const ChannelFeatures& m, const Fea
   BT_DEMAND(map.points.size() >= 2);
   const LogFeatures meas = ToLog(m.rms_g, m.peak_g, m.kurtosis, m.fault_line_snr);
   std::vector<LogFeatures> grid;
-  for (const auto& p : map.points) grid.push_back(ToLog(p.rms_g, p.peak_g, p.kurtosis, p.fault_line_snr));
+  for (const auto& p : map.points)
+    grid.push_back(ToLog(p.rms_g, p.peak_g, p.kurtosis, p.fault_line_snr));
 
   auto distance = [&](const LogFeatures& t) {
     double num = 0, wsum = 0;
@@ -312,14 +326,17 @@ Inversion InvertFeatures(const TwinMap& map, const ChannelFeatures& m, const Fea
     m.insert(m.begin(), kNaN);
     return m;
   };
-  const std::vector<double> m_rms = column(&LogFeatures::log_rms), m_peak = column(&LogFeatures::log_peak),
-                            m_kurt = column(&LogFeatures::log_kurtosis), m_snr = column(&LogFeatures::log_snr);
+  const std::vector<double> m_rms = column(&LogFeatures::log_rms),
+                            m_peak = column(&LogFeatures::log_peak),
+                            m_kurt = column(&LogFeatures::log_kurtosis),
+                            m_snr = column(&LogFeatures::log_snr);
   auto at = [&](int j, double u) {
     if (j == 0) return Lerp(grid[0], grid[1], u);
-    return LogFeatures{Hermite(grid[j].log_rms, grid[j + 1].log_rms, m_rms[j], m_rms[j + 1], u),
-                       Hermite(grid[j].log_peak, grid[j + 1].log_peak, m_peak[j], m_peak[j + 1], u),
-                       Hermite(grid[j].log_kurtosis, grid[j + 1].log_kurtosis, m_kurt[j], m_kurt[j + 1], u),
-                       Hermite(grid[j].log_snr, grid[j + 1].log_snr, m_snr[j], m_snr[j + 1], u)};
+    return LogFeatures{
+        Hermite(grid[j].log_rms, grid[j + 1].log_rms, m_rms[j], m_rms[j + 1], u),
+        Hermite(grid[j].log_peak, grid[j + 1].log_peak, m_peak[j], m_peak[j + 1], u),
+        Hermite(grid[j].log_kurtosis, grid[j + 1].log_kurtosis, m_kurt[j], m_kurt[j + 1], u),
+        Hermite(grid[j].log_snr, grid[j + 1].log_snr, m_snr[j], m_snr[j + 1], u)};
   };
   constexpr int kSub = 100;  // Sub-steps between grid points.
   Inversion best;
@@ -341,7 +358,8 @@ Inversion InvertFeatures(const TwinMap& map, const ChannelFeatures& m, const Fea
   const double w0 = map.points[j].width_m, w1 = map.points[j + 1].width_m;
   // Widths are geometric on the grid: interpolate log width, except from the healthy point.
   best.width_m = (w0 > 0) ? std::exp(std::log(w0) + u * (std::log(w1) - std::log(w0))) : u * w1;
-  best.depth_m = best.width_m > 0 ? FeltDepth(map.base.geometry, best.width_m, map.growth_depth_m) : 0;
+  best.depth_m =
+      best.width_m > 0 ? FeltDepth(map.base.geometry, best.width_m, map.growth_depth_m) : 0;
   best.saturated = best_u >= last - 1e-9;
   return best;
 }

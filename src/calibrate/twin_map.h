@@ -18,7 +18,7 @@ namespace bt::calibrate {
 /// large one.
 struct GrowthPath {
   double min_width_m = 0.05e-3;
-  double max_width_m = 6.0e-3;   ///< Widths >= 0.95·ball diameter are skipped.
+  double max_width_m = 6.0e-3;  ///< Widths >= 0.95·ball diameter are skipped.
   int num_sizes = 20;           ///< Grid points besides the healthy one (width 0).
   double depth_m = 1.0e-3;
   void Validate() const;
@@ -34,7 +34,7 @@ struct TwinMapOptions {
   /// Each grid point simulates at least this long, cut into windows of the measured snapshot
   /// length; indicators are averaged over the windows (in log space for RMS, peak, SNR).
   double min_simulated_s = 0.6;
-  double settle_s = 0.08;       ///< Simulated, then discarded, before each grid point.
+  double settle_s = 0.08;  ///< Simulated, then discarded, before each grid point.
   std::uint64_t seed = 1;
   /// Grid points simulated at once (0: every core); the map is the same for every value.
   int jobs = 0;

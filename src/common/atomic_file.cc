@@ -46,12 +46,14 @@ void WriteFileAtomic(const std::filesystem::path& path,
   std::error_code ec;
   if (!path.parent_path().empty()) {
     std::filesystem::create_directories(path.parent_path(), ec);
-    if (ec) throw IoError("cannot create folder '" + path.parent_path().string() + "': " + ec.message());
+    if (ec)
+      throw IoError("cannot create folder '" + path.parent_path().string() + "': " + ec.message());
   }
   const std::filesystem::path tmp = TempPathFor(path);
   try {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw IoError("cannot open '" + tmp.string() + "' for writing: " + std::strerror(errno));
+    if (!out)
+      throw IoError("cannot open '" + tmp.string() + "' for writing: " + std::strerror(errno));
     writer(out);
     out.flush();
     if (!out) throw IoError("write to '" + path.string() + "' failed");

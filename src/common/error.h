@@ -14,11 +14,11 @@ namespace bt {
 /// Exit codes of every bearingtwin CLI.
 enum class ExitCode : int {
   kOk = 0,
-  kInternal = 1,    ///< A bug, or an exception we did not expect.
-  kUsage = 2,       ///< Bad flags or options (ConfigError, CLI11 parse errors).
-  kData = 3,        ///< Bad or missing input data (DataError).
-  kSolver = 4,      ///< A fit or integration that could not give a usable answer.
-  kIo = 5,          ///< Output could not be written.
+  kInternal = 1,  ///< A bug, or an exception we did not expect.
+  kUsage = 2,     ///< Bad flags or options (ConfigError, CLI11 parse errors).
+  kData = 3,      ///< Bad or missing input data (DataError).
+  kSolver = 4,    ///< A fit or integration that could not give a usable answer.
+  kIo = 5,        ///< Output could not be written.
 };
 
 class Error : public std::runtime_error {
@@ -60,5 +60,7 @@ class IoError : public Error {
 
 }  // namespace bt
 
-#define BT_DEMAND(condition) \
-  do { if (!(condition)) ::bt::DemandFailed(#condition, __FILE__, __LINE__); } while (0)
+#define BT_DEMAND(condition)                                              \
+  do {                                                                    \
+    if (!(condition)) ::bt::DemandFailed(#condition, __FILE__, __LINE__); \
+  } while (0)

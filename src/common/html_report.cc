@@ -79,7 +79,8 @@ std::string Figure(const std::string& line, const fs::path& dir) {
     return "<p class=\"missing\">(plot " + EscapeXml(file) + " was not written)</p>\n";
   std::string svg = ReadText(path);
   const std::size_t start = svg.find("<svg");
-  if (start == std::string::npos) return "<p class=\"missing\">(" + EscapeXml(file) + " is not SVG)</p>\n";
+  if (start == std::string::npos)
+    return "<p class=\"missing\">(" + EscapeXml(file) + " is not SVG)</p>\n";
   svg.erase(0, start);
   return "<figure>" + svg + "<figcaption>" + EscapeXml(alt) + "</figcaption></figure>\n";
 }
@@ -95,11 +96,12 @@ std::string ProvenanceTable(const Provenance& p) {
     << "<tr><th>tool</th><td>" << EscapeXml(p.tool) << " " << EscapeXml(p.version) << "</td></tr>\n"
     << "<tr><th>git commit</th><td><code>" << EscapeXml(p.git_commit) << "</code></td></tr>\n";
   if (!p.command_line.empty())
-    h << "<tr><th>command line</th><td><code>" << EscapeXml(p.command_line) << "</code></td></tr>\n";
+    h << "<tr><th>command line</th><td><code>" << EscapeXml(p.command_line)
+      << "</code></td></tr>\n";
   if (p.seed) h << "<tr><th>seed</th><td>" << *p.seed << "</td></tr>\n";
   for (const auto& in : p.inputs)
-    h << "<tr><th>input</th><td>" << EscapeXml(in.path) << "<br><code>sha256 " << EscapeXml(in.sha256)
-      << "</code></td></tr>\n";
+    h << "<tr><th>input</th><td>" << EscapeXml(in.path) << "<br><code>sha256 "
+      << EscapeXml(in.sha256) << "</code></td></tr>\n";
   h << "</table>\n";
   return h.str();
 }
@@ -172,14 +174,14 @@ std::string RenderHtmlReport(const std::string& markdown, const fs::path& dir,
   }
   flush();
   return "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" +
-         EscapeXml(title) + "</title>\n<style>" + kStyle + "</style>\n</head>\n<body>\n" + body.str() +
-         ProvenanceTable(provenance) + "</body>\n</html>\n";
+         EscapeXml(title) + "</title>\n<style>" + kStyle + "</style>\n</head>\n<body>\n" +
+         body.str() + ProvenanceTable(provenance) + "</body>\n</html>\n";
 }
 
 fs::path WriteHtmlReport(const fs::path& markdown_path, const Provenance& provenance) {
   const fs::path html = markdown_path.parent_path() / "report.html";
-  WriteFileAtomic(html, RenderHtmlReport(ReadText(markdown_path), markdown_path.parent_path(),
-                                         provenance));
+  WriteFileAtomic(
+      html, RenderHtmlReport(ReadText(markdown_path), markdown_path.parent_path(), provenance));
   return html;
 }
 

@@ -35,9 +35,11 @@ class Validator {
 
   void Check(const json& schema, const json& v, const std::string& path) {
     static const std::set<std::string> kKnown = {
-        "$schema", "$id", "$defs", "$ref", "title", "description", "type", "enum", "const",
-        "required", "properties", "additionalProperties", "items", "minItems", "minimum",
-        "exclusiveMinimum", "maximum", "examples", "default"};
+        "$schema", "$id",         "$defs",      "$ref",
+        "title",   "description", "type",       "enum",
+        "const",   "required",    "properties", "additionalProperties",
+        "items",   "minItems",    "minimum",    "exclusiveMinimum",
+        "maximum", "examples",    "default"};
     if (schema.is_boolean()) {
       if (!schema.get<bool>()) errors_.push_back(path + ": no value allowed here");
       return;
@@ -48,7 +50,8 @@ class Validator {
     if (schema.contains("$ref")) {
       const std::string ref = schema.at("$ref").get<std::string>();
       const std::string prefix = "#/$defs/";
-      if (ref.rfind(prefix, 0) != 0) throw ConfigError("JSON schema: unsupported $ref '" + ref + "'");
+      if (ref.rfind(prefix, 0) != 0)
+        throw ConfigError("JSON schema: unsupported $ref '" + ref + "'");
       Check(root_.at("$defs").at(ref.substr(prefix.size())), v, path);
     }
     if (schema.contains("type")) {
@@ -72,7 +75,8 @@ class Validator {
     if (schema.contains("enum")) {
       bool found = false;
       for (const auto& e : schema.at("enum")) found = found || e == v;
-      if (!found) errors_.push_back(path + ": " + v.dump() + " is not one of " + schema.at("enum").dump());
+      if (!found)
+        errors_.push_back(path + ": " + v.dump() + " is not one of " + schema.at("enum").dump());
     }
     if (schema.contains("const") && schema.at("const") != v)
       errors_.push_back(path + ": must be " + schema.at("const").dump() + ", found " + v.dump());
@@ -81,7 +85,8 @@ class Validator {
       if (schema.contains("minimum") && x < schema.at("minimum").get<double>())
         errors_.push_back(path + ": " + v.dump() + " < minimum " + schema.at("minimum").dump());
       if (schema.contains("exclusiveMinimum") && x <= schema.at("exclusiveMinimum").get<double>())
-        errors_.push_back(path + ": " + v.dump() + " <= exclusiveMinimum " + schema.at("exclusiveMinimum").dump());
+        errors_.push_back(path + ": " + v.dump() + " <= exclusiveMinimum " +
+                          schema.at("exclusiveMinimum").dump());
       if (schema.contains("maximum") && x > schema.at("maximum").get<double>())
         errors_.push_back(path + ": " + v.dump() + " > maximum " + schema.at("maximum").dump());
     }

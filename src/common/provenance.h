@@ -20,7 +20,7 @@ std::string Sha256File(const std::filesystem::path& path);
 std::string Sha256Hex(const std::string& bytes);
 
 struct InputChecksum {
-  std::string path;    ///< As given, or relative to the data root.
+  std::string path;  ///< As given, or relative to the data root.
   std::string sha256;
 };
 

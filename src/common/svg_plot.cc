@@ -18,8 +18,10 @@ std::string Num(double v) {
 std::string Tick(double v) {
   char buf[32];
   double a = std::fabs(v);
-  if (a != 0 && (a >= 1e5 || a < 1e-3)) std::snprintf(buf, sizeof buf, "%.2e", v);
-  else std::snprintf(buf, sizeof buf, "%.4g", v);
+  if (a != 0 && (a >= 1e5 || a < 1e-3))
+    std::snprintf(buf, sizeof buf, "%.2e", v);
+  else
+    std::snprintf(buf, sizeof buf, "%.4g", v);
   return buf;
 }
 
@@ -38,11 +40,20 @@ std::string EscapeXml(const std::string& s) {
   std::string o;
   for (char c : s) {
     switch (c) {
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '&': o += "&amp;"; break;
-      case '"': o += "&quot;"; break;
-      default: o += c;
+      case '<':
+        o += "&lt;";
+        break;
+      case '>':
+        o += "&gt;";
+        break;
+      case '&':
+        o += "&amp;";
+        break;
+      case '"':
+        o += "&quot;";
+        break;
+      default:
+        o += c;
     }
   }
   return o;
@@ -55,19 +66,38 @@ std::string RenderSvgPlot(const std::vector<PlotSeries>& series, const std::vect
   auto ty = [&](double y) { return o.log_y ? std::log10(y) : y; };
   auto take = [&](double x, double y) {
     if (!std::isfinite(x) || !std::isfinite(y) || (o.log_y && y <= 0)) return;
-    x0 = std::min(x0, x); x1 = std::max(x1, x);
-    y0 = std::min(y0, ty(y)); y1 = std::max(y1, ty(y));
+    x0 = std::min(x0, x);
+    x1 = std::max(x1, x);
+    y0 = std::min(y0, ty(y));
+    y1 = std::max(y1, ty(y));
   };
   for (const auto& s : series)
     for (std::size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i) take(s.x[i], s.y[i]);
   for (const auto& b : bands)
-    for (std::size_t i = 0; i < b.x.size(); ++i) { take(b.x[i], b.y_low[i]); take(b.x[i], b.y_high[i]); }
-  for (double v : o.vertical_lines_x) if (std::isfinite(v)) { x0 = std::min(x0, v); x1 = std::max(x1, v); }
-  if (!(x0 < inf)) { x0 = 0; x1 = 1; y0 = 0; y1 = 1; }
-  if (x1 <= x0) { x1 = x0 + 1; }
-  if (y1 <= y0) { y1 = y0 + 1; }
+    for (std::size_t i = 0; i < b.x.size(); ++i) {
+      take(b.x[i], b.y_low[i]);
+      take(b.x[i], b.y_high[i]);
+    }
+  for (double v : o.vertical_lines_x)
+    if (std::isfinite(v)) {
+      x0 = std::min(x0, v);
+      x1 = std::max(x1, v);
+    }
+  if (!(x0 < inf)) {
+    x0 = 0;
+    x1 = 1;
+    y0 = 0;
+    y1 = 1;
+  }
+  if (x1 <= x0) {
+    x1 = x0 + 1;
+  }
+  if (y1 <= y0) {
+    y1 = y0 + 1;
+  }
   const double ypad = 0.05 * (y1 - y0);
-  y0 -= ypad; y1 += ypad;
+  y0 -= ypad;
+  y1 += ypad;
 
   const double left = 70, right = 20, top = 30, bottom = 45;
   const double pw = o.width_px - left - right, ph = o.height_px - top - bottom;
@@ -92,14 +122,15 @@ std::string RenderSvgPlot(const std::vector<PlotSeries>& series, const std::vect
   const double ys = NiceStep(y1 - y0, 5);
   for (double y = std::ceil(y0 / ys) * ys; y <= y1 + 1e-12 * ys; y += ys) {
     const double yy = top + (1 - (y - y0) / (y1 - y0)) * ph;
-    svg << "<line x1=\"" << left - 4 << "\" y1=\"" << Num(yy) << "\" x2=\"" << left + pw << "\" y2=\""
-        << Num(yy) << "\" stroke=\"#ddd\"/><text x=\"" << left - 6 << "\" y=\"" << Num(yy + 4)
-        << "\" text-anchor=\"end\">" << Tick(o.log_y ? std::pow(10.0, y) : y) << "</text>\n";
+    svg << "<line x1=\"" << left - 4 << "\" y1=\"" << Num(yy) << "\" x2=\"" << left + pw
+        << "\" y2=\"" << Num(yy) << "\" stroke=\"#ddd\"/><text x=\"" << left - 6 << "\" y=\""
+        << Num(yy + 4) << "\" text-anchor=\"end\">" << Tick(o.log_y ? std::pow(10.0, y) : y)
+        << "</text>\n";
   }
-  svg << "<text x=\"" << left + pw / 2 << "\" y=\"" << o.height_px - 8 << "\" text-anchor=\"middle\">"
-      << EscapeXml(o.x_label) << "</text>\n";
-  svg << "<text transform=\"translate(14," << top + ph / 2 << ") rotate(-90)\" text-anchor=\"middle\">"
-      << EscapeXml(o.y_label) << "</text>\n";
+  svg << "<text x=\"" << left + pw / 2 << "\" y=\"" << o.height_px - 8
+      << "\" text-anchor=\"middle\">" << EscapeXml(o.x_label) << "</text>\n";
+  svg << "<text transform=\"translate(14," << top + ph / 2
+      << ") rotate(-90)\" text-anchor=\"middle\">" << EscapeXml(o.y_label) << "</text>\n";
   for (const auto& b : bands) {
     std::ostringstream pts;
     for (std::size_t i = 0; i < b.x.size(); ++i)
@@ -114,8 +145,8 @@ std::string RenderSvgPlot(const std::vector<PlotSeries>& series, const std::vect
   for (std::size_t v = 0; v < o.vertical_lines_x.size(); ++v) {
     const double x = o.vertical_lines_x[v];
     if (!std::isfinite(x)) continue;
-    svg << "<line x1=\"" << Num(px(x)) << "\" y1=\"" << top << "\" x2=\"" << Num(px(x)) << "\" y2=\""
-        << top + ph << "\" stroke=\"#d62728\" stroke-dasharray=\"4,3\"/>\n";
+    svg << "<line x1=\"" << Num(px(x)) << "\" y1=\"" << top << "\" x2=\"" << Num(px(x))
+        << "\" y2=\"" << top + ph << "\" stroke=\"#d62728\" stroke-dasharray=\"4,3\"/>\n";
     if (v < o.vertical_line_labels.size())
       svg << "<text x=\"" << Num(px(x) + 3) << "\" y=\"" << top + 12 << "\" fill=\"#d62728\">"
           << EscapeXml(o.vertical_line_labels[v]) << "</text>\n";
@@ -146,9 +177,9 @@ std::string RenderSvgPlot(const std::vector<PlotSeries>& series, const std::vect
     }
     if (!s.label.empty()) {
       const double ly = top + 14 + 14 * legend++;
-      svg << "<rect x=\"" << left + pw - 150 << "\" y=\"" << ly - 8 << "\" width=\"10\" height=\"3\" fill=\""
-          << s.color << "\"/><text x=\"" << left + pw - 135 << "\" y=\"" << ly - 3 << "\">"
-          << EscapeXml(s.label) << "</text>\n";
+      svg << "<rect x=\"" << left + pw - 150 << "\" y=\"" << ly - 8
+          << "\" width=\"10\" height=\"3\" fill=\"" << s.color << "\"/><text x=\""
+          << left + pw - 135 << "\" y=\"" << ly - 3 << "\">" << EscapeXml(s.label) << "</text>\n";
     }
   }
   svg << "</svg>\n";

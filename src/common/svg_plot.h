@@ -11,7 +11,7 @@ struct PlotSeries {
   std::vector<double> x;
   std::vector<double> y;
   std::string color = "#1f77b4";
-  bool markers = false;      ///< Draw points instead of a line.
+  bool markers = false;  ///< Draw points instead of a line.
   bool dashed = false;
 };
 

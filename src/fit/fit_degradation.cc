@@ -7,8 +7,8 @@
 #include <memory>
 #include <sstream>
 
-#include <Eigen/Core>
 #include <ceres/ceres.h>
+#include <Eigen/Core>
 
 #include "common/error.h"
 #include "fit/internal/degradation_model.h"
@@ -29,20 +29,28 @@ constexpr double kMinScaledNoise = 1e-9;
 // The usual 95 %-efficiency tuning constants (Huber 1981; Holland & Welsch 1977 for Cauchy).
 double DefaultLossScale(RobustLoss loss) {
   switch (loss) {
-    case RobustLoss::kNone: return 1.0;  // Unused.
-    case RobustLoss::kHuber: return 1.345;
-    case RobustLoss::kCauchy: return 2.385;
-    case RobustLoss::kSoftL1: return 1.345;
+    case RobustLoss::kNone:
+      return 1.0;  // Unused.
+    case RobustLoss::kHuber:
+      return 1.345;
+    case RobustLoss::kCauchy:
+      return 2.385;
+    case RobustLoss::kSoftL1:
+      return 1.345;
   }
   return 1.0;
 }
 
 std::unique_ptr<ceres::LossFunction> MakeLoss(RobustLoss loss, double scale) {
   switch (loss) {
-    case RobustLoss::kNone: return nullptr;
-    case RobustLoss::kHuber: return std::make_unique<ceres::HuberLoss>(scale);
-    case RobustLoss::kCauchy: return std::make_unique<ceres::CauchyLoss>(scale);
-    case RobustLoss::kSoftL1: return std::make_unique<ceres::SoftLOneLoss>(scale);
+    case RobustLoss::kNone:
+      return nullptr;
+    case RobustLoss::kHuber:
+      return std::make_unique<ceres::HuberLoss>(scale);
+    case RobustLoss::kCauchy:
+      return std::make_unique<ceres::CauchyLoss>(scale);
+    case RobustLoss::kSoftL1:
+      return std::make_unique<ceres::SoftLOneLoss>(scale);
   }
   return nullptr;
 }
@@ -50,9 +58,12 @@ std::unique_ptr<ceres::LossFunction> MakeLoss(RobustLoss loss, double scale) {
 FitTermination ToTermination(ceres::TerminationType type) {
   switch (type) {
     case ceres::CONVERGENCE:
-    case ceres::USER_SUCCESS: return FitTermination::kConvergence;
-    case ceres::NO_CONVERGENCE: return FitTermination::kNoConvergence;
-    default: return FitTermination::kFailure;
+    case ceres::USER_SUCCESS:
+      return FitTermination::kConvergence;
+    case ceres::NO_CONVERGENCE:
+      return FitTermination::kNoConvergence;
+    default:
+      return FitTermination::kFailure;
   }
 }
 
@@ -97,8 +108,8 @@ class Solver {
     out.message = summary.message;
     out.iterations = static_cast<int>(summary.iterations.size());
     out.usable = summary.termination_type == ceres::CONVERGENCE &&
-                 std::isfinite(summary.final_cost) && std::isfinite(x[0]) &&
-                 std::isfinite(x[1]) && std::isfinite(x[2]);
+                 std::isfinite(summary.final_cost) && std::isfinite(x[0]) && std::isfinite(x[1]) &&
+                 std::isfinite(x[2]);
     return out;
   }
 
@@ -178,8 +189,7 @@ void Psi(const ceres::LossFunction* loss, double u, double* psi, double* dpsi) {
 //   Cov = K² · [Σψ(u)²/(n − p)] / [mean ψ'(u)]² · (JᵀJ)⁻¹,   K = 1 + (p/n)·var(ψ')/mean(ψ')².
 // For the plain least squares loss it is the usual σ̂²·(JᵀJ)⁻¹ with σ̂² = SSR/(n − p).
 // Returns the factor multiplying (JᵀJ)⁻¹, or NaN when mean ψ' <= 0.
-double HuberCovarianceFactor(const ceres::LossFunction* loss, const std::vector<double>& u,
-                             int p) {
+double HuberCovarianceFactor(const ceres::LossFunction* loss, const std::vector<double>& u, int p) {
   const double n = static_cast<double>(u.size());
   double sum_psi2 = 0, sum_dpsi = 0, sum_dpsi2 = 0;
   for (double ui : u) {
@@ -204,8 +214,7 @@ void ValidateData(const std::vector<double>& t_s, const std::vector<double>& y, 
   const std::size_t needed = static_cast<std::size_t>(p) + 2;
   if (y.size() < needed) {
     throw DataError("FitDegradation: " + std::to_string(y.size()) + " points; this law fits " +
-                    std::to_string(p) + " parameters and needs at least " +
-                    std::to_string(needed));
+                    std::to_string(p) + " parameters and needs at least " + std::to_string(needed));
   }
   for (std::size_t i = 0; i < y.size(); ++i) {
     if (!std::isfinite(t_s[i]) || !std::isfinite(y[i])) {
@@ -284,14 +293,13 @@ StageResult RunStage(const ScaledData& data, bool has_offset, const FitOptions& 
   StageResult result;
   const int passes = options.loss == RobustLoss::kNone ? 1 : options.max_scale_passes;
   for (int pass = 0; pass < passes; ++pass) {
-    const Solver solver(data, has_offset, noise, options.loss, loss_scale,
-                        options.max_iterations);
+    const Solver solver(data, has_offset, noise, options.loss, loss_scale, options.max_iterations);
     Solver::Outcome best;
     if (pass == 0) {
       for (const auto& s : starts) {
         Solver::Outcome o = solver.Solve(s);
-        const bool better = (o.usable && !best.usable) ||
-                            (o.usable == best.usable && o.cost < best.cost);
+        const bool better =
+            (o.usable && !best.usable) || (o.usable == best.usable && o.cost < best.cost);
         if (better) best = o;
       }
     } else {
@@ -305,8 +313,8 @@ StageResult RunStage(const ScaledData& data, bool has_offset, const FitOptions& 
     result.noise_scaled = noise;
     if (!best.usable || options.loss == RobustLoss::kNone) break;
     // Re-estimate the scale from the robust fit's residuals, in ỹ units.
-    const double next = std::max(noise * internal::MadScale(solver.Residuals(best.x)),
-                                 kMinScaledNoise);
+    const double next =
+        std::max(noise * internal::MadScale(solver.Residuals(best.x)), kMinScaledNoise);
     const bool settled = std::abs(next - noise) <= 1e-3 * noise;
     noise = next;
     if (settled) break;
@@ -357,18 +365,24 @@ ParameterEstimate MakeEstimate(std::string name, std::string unit, ParameterEsti
 
 const char* DegradationLawName(DegradationLaw law) {
   switch (law) {
-    case DegradationLaw::kSeedExponential: return "seed-exponential";
-    case DegradationLaw::kGebraeel: return "gebraeel";
+    case DegradationLaw::kSeedExponential:
+      return "seed-exponential";
+    case DegradationLaw::kGebraeel:
+      return "gebraeel";
   }
   return "unknown";
 }
 
 const char* RobustLossName(RobustLoss loss) {
   switch (loss) {
-    case RobustLoss::kNone: return "none";
-    case RobustLoss::kHuber: return "huber";
-    case RobustLoss::kCauchy: return "cauchy";
-    case RobustLoss::kSoftL1: return "soft-l1";
+    case RobustLoss::kNone:
+      return "none";
+    case RobustLoss::kHuber:
+      return "huber";
+    case RobustLoss::kCauchy:
+      return "cauchy";
+    case RobustLoss::kSoftL1:
+      return "soft-l1";
   }
   return "unknown";
 }
@@ -410,7 +424,8 @@ void FitOptions::Validate() const {
   if (std::isnan(min_r_squared) || min_r_squared > 1.0) {
     fail("min_r_squared", min_r_squared, "<= 1 (or -infinity for no floor)");
   }
-  if (value_unit.empty()) throw ConfigError("FitOptions::value_unit = \"\"; must be non-empty (\"1\" if dimensionless)");
+  if (value_unit.empty())
+    throw ConfigError("FitOptions::value_unit = \"\"; must be non-empty (\"1\" if dimensionless)");
 }
 
 FitOptions GrowthLawOptions() {
@@ -530,7 +545,8 @@ DegradationFit FitDegradation(const std::vector<double>& t_s, const std::vector<
     const double z = *options.zeta;
     fit.params.push_back(MakeEstimate("zeta", "1", Kind::kFixed, z, 0.0, tq));
     fit.params.push_back(MakeEstimate("A0", vu, Kind::kDerived, fit.amplitude / z, se(0) / z, tq));
-    fit.params.push_back(MakeEstimate("B", "1/s", Kind::kDerived, fit.rate_per_s / z, se(1) / z, tq));
+    fit.params.push_back(
+        MakeEstimate("B", "1/s", Kind::kDerived, fit.rate_per_s / z, se(1) / z, tq));
   }
 
   // Goodness of fit, unweighted, in y units.
@@ -574,8 +590,8 @@ DegradationFit FitDegradation(const std::vector<double>& t_s, const std::vector<
     fit.params.push_back(MakeEstimate("sigma2", "1", Kind::kNoise, sigma2, sigma2_se, tq));
   }
 
-  const bool finite = std::isfinite(fit.amplitude) && std::isfinite(fit.rate_per_s) &&
-                      std::isfinite(fit.offset);
+  const bool finite =
+      std::isfinite(fit.amplitude) && std::isfinite(fit.rate_per_s) && std::isfinite(fit.offset);
   fit.usable = stage.best.usable && finite && have_cov && noise_ok;
   if (fit.usable && options.require_positive_rate && !(fit.rate_per_s > 0.0)) {
     std::ostringstream os;
@@ -616,8 +632,8 @@ std::pair<double, double> ConfidenceBand(const DegradationFit& fit, double t_s) 
   for (int i = 0; i < fit.num_fitted; ++i) {
     for (int j = 0; j < fit.num_fitted; ++j) var += grad[i] * fit.covariance[i][j] * grad[j];
   }
-  const double half = internal::StudentT975(std::max(fit.degrees_of_freedom, 1)) *
-                      std::sqrt(std::max(var, 0.0));
+  const double half =
+      internal::StudentT975(std::max(fit.degrees_of_freedom, 1)) * std::sqrt(std::max(var, 0.0));
   return {value - half, value + half};
 }
 
@@ -626,7 +642,7 @@ std::string BriefReport(const DegradationFit& fit) {
   os << std::setprecision(6);
   const char* term = fit.termination == FitTermination::kConvergence     ? "CONVERGENCE"
                      : fit.termination == FitTermination::kNoConvergence ? "NO_CONVERGENCE"
-                                                                        : "FAILURE";
+                                                                         : "FAILURE";
   os << "FitDegradation: law " << DegradationLawName(fit.law) << ", loss "
      << RobustLossName(fit.loss) << ", " << fit.num_points << " points, " << term << " after "
      << fit.num_iterations << " iterations, " << (fit.usable ? "usable" : "NOT usable") << "\n";
@@ -638,8 +654,9 @@ std::string BriefReport(const DegradationFit& fit) {
     if (p.kind == ParameterEstimate::Kind::kDerived) os << " derived";
     os << "\n";
   }
-  os << "  R^2 = " << fit.r_squared << ", RMSE = " << fit.rmse << ", noise scale = "
-     << fit.noise_scale << ", down-weighted points = " << fit.num_downweighted << "\n";
+  os << "  R^2 = " << fit.r_squared << ", RMSE = " << fit.rmse
+     << ", noise scale = " << fit.noise_scale << ", down-weighted points = " << fit.num_downweighted
+     << "\n";
   return os.str();
 }
 

@@ -128,11 +128,11 @@ struct DegradationFit {
   /// sqrt(SSR/(n − p)) for kNone. Gebraeel: at unit relative weight.
   double noise_scale = 0.0;
   int num_points = 0;
-  int num_downweighted = 0;  ///< Points where the robust loss is below full weight (|u| > a).
+  int num_downweighted = 0;    ///< Points where the robust loss is below full weight (|u| > a).
   int degrees_of_freedom = 0;  ///< n − num_fitted.
 
   FitTermination termination = FitTermination::kFailure;
-  std::string message;   ///< Solver message, or why the fit is unusable.
+  std::string message;     ///< Solver message, or why the fit is unusable.
   int num_iterations = 0;  ///< Ceres iterations of the final solve.
   double final_cost = 0.0;
   RobustLoss loss = RobustLoss::kHuber;

@@ -56,8 +56,7 @@ bool AllExceed(const std::vector<double>& hi, std::size_t first, std::size_t cou
 }
 
 // True when at least `fraction` of hi[first..end] exceed `threshold` (degradation persists).
-bool Persists(const std::vector<double>& hi, std::size_t first, double threshold,
-              double fraction) {
+bool Persists(const std::vector<double>& hi, std::size_t first, double threshold, double fraction) {
   std::size_t above = 0;
   for (std::size_t j = first; j < hi.size(); ++j) above += hi[j] > threshold ? 1 : 0;
   return static_cast<double>(above) >= fraction * static_cast<double>(hi.size() - first);
@@ -140,8 +139,10 @@ FptResult DetectFixed(const std::vector<double>& hi, const FptOptions& options) 
 
 const char* FptRuleName(FptRule rule) {
   switch (rule) {
-    case FptRule::kAdaptive3Sigma: return "adaptive-3sigma";
-    case FptRule::kFixedBaseline: return "fixed-baseline";
+    case FptRule::kAdaptive3Sigma:
+      return "adaptive-3sigma";
+    case FptRule::kFixedBaseline:
+      return "fixed-baseline";
   }
   return "unknown";
 }
@@ -185,9 +186,8 @@ FptResult DetectFpt(const std::vector<double>& hi, const FptOptions& options) {
     std::ostringstream os;
     os << "DetectFpt: health indicator has " << hi.size() << " points; rule "
        << FptRuleName(options.rule) << " needs at least " << needed
-       << (options.rule == FptRule::kAdaptive3Sigma
-               ? " (min_healthy_points + 1)"
-               : " (baseline_points + consecutive_points)");
+       << (options.rule == FptRule::kAdaptive3Sigma ? " (min_healthy_points + 1)"
+                                                    : " (baseline_points + consecutive_points)");
     throw DataError(os.str());
   }
   for (std::size_t i = 0; i < hi.size(); ++i) {

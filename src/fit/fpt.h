@@ -57,13 +57,13 @@ FptOptions PersistentFptOptions();
 
 struct FptResult {
   bool found = false;
-  std::size_t index = 0;       ///< Valid when found: the FPT index into the HI series.
-  double healthy_mean = 0.0;   ///< μ used at the FPT (or, if not found, see docs/fit.md §3).
-  double healthy_std = 0.0;    ///< σ (sample standard deviation, n - 1) matching healthy_mean.
-  double threshold = 0.0;      ///< μ + m·σ matching healthy_mean.
-  int alarms = 0;              ///< Alarms raised in total, including the confirming run.
-  int transients = 0;          ///< Candidates rejected by min_persistence_fraction.
-  std::string rule;            ///< FptRuleName(options.rule).
+  std::size_t index = 0;      ///< Valid when found: the FPT index into the HI series.
+  double healthy_mean = 0.0;  ///< μ used at the FPT (or, if not found, see docs/fit.md §3).
+  double healthy_std = 0.0;   ///< σ (sample standard deviation, n - 1) matching healthy_mean.
+  double threshold = 0.0;     ///< μ + m·σ matching healthy_mean.
+  int alarms = 0;             ///< Alarms raised in total, including the confirming run.
+  int transients = 0;         ///< Candidates rejected by min_persistence_fraction.
+  std::string rule;           ///< FptRuleName(options.rule).
 };
 
 /// Detects the FPT of `hi` (one value per snapshot, in time order).

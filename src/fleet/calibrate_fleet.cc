@@ -16,7 +16,7 @@ namespace fs = std::filesystem;
 std::vector<std::string> RowArgs(const Row& row) {
   if (!row.Cell("dataset").empty()) return {"--dataset", row.Cell("dataset"), row.Cell("run")};
   std::vector<std::string> a = {"--folder", row.Cell("folder"), "--bearing", row.Cell("bearing"),
-                                "--rpm", row.Cell("rpm")};
+                                "--rpm",    row.Cell("rpm")};
   for (const char* c : {"format", "load_n", "fault"})
     if (!row.Cell(c).empty()) {
       a.push_back(std::string(c) == "load_n" ? "--load" : std::string("--") + c);
@@ -27,14 +27,20 @@ std::vector<std::string> RowArgs(const Row& row) {
 
 // Every option of `base` that shapes a calibration, as the flags that set it.
 std::vector<std::string> OptionArgs(const calibrate::CalibrateJob& base) {
-  std::vector<std::string> a = {
-      "--seed", std::to_string(base.seed), "--law",
-      base.options.indicator_fit.law == fit::DegradationLaw::kGebraeel ? "gebraeel" : "seed-exponential",
-      "--max-rows", std::to_string(base.options.trend.max_rows), "--max-snapshots",
-      std::to_string(base.options.trend.max_snapshots)};
+  std::vector<std::string> a = {"--seed",
+                                std::to_string(base.seed),
+                                "--law",
+                                base.options.indicator_fit.law == fit::DegradationLaw::kGebraeel
+                                    ? "gebraeel"
+                                    : "seed-exponential",
+                                "--max-rows",
+                                std::to_string(base.options.trend.max_rows),
+                                "--max-snapshots",
+                                std::to_string(base.options.trend.max_snapshots)};
   if (!base.options.channel.empty()) a.insert(a.end(), {"--channel", base.options.channel});
   if (base.synthetic_snapshot_length > 0)
-    a.insert(a.end(), {"--synthetic-snapshot-length", std::to_string(base.synthetic_snapshot_length)});
+    a.insert(a.end(),
+             {"--synthetic-snapshot-length", std::to_string(base.synthetic_snapshot_length)});
   if (!base.synthetic_if_missing) a.push_back("--no-synthetic");
   return a;
 }
@@ -49,9 +55,15 @@ int RunCalibrateManifest(const CalibrateFleet& f) {
   c.fleet = f.fleet;
   c.job.tool = "calibrate";
   c.job.options_key = JoinArgs(OptionArgs(f.base));
-  c.job.headline_columns = {"synthetic",          "snapshots",         "channel",
-                            "fpt_time_s",         "indicator_rate_per_s", "indicator_r_squared",
-                            "defect_rate_per_s",  "defect_r_squared",  "final_defect_width_m"};
+  c.job.headline_columns = {"synthetic",
+                            "snapshots",
+                            "channel",
+                            "fpt_time_s",
+                            "indicator_rate_per_s",
+                            "indicator_r_squared",
+                            "defect_rate_per_s",
+                            "defect_r_squared",
+                            "final_defect_width_m"};
   const fs::path out_dir = f.fleet.out_dir;
   c.job.run = [base = f.base, out_dir](const Row& row, const fs::path& dir) {
     calibrate::CalibrateJob j = base;
@@ -66,7 +78,8 @@ int RunCalibrateManifest(const CalibrateFleet& f) {
       j.format = row.Cell("format");
       j.bearing = row.Cell("bearing");
       j.rpm = std::strtod(row.Cell("rpm").c_str(), nullptr);
-      j.load_n = row.Cell("load_n").empty() ? 0.0 : std::strtod(row.Cell("load_n").c_str(), nullptr);
+      j.load_n =
+          row.Cell("load_n").empty() ? 0.0 : std::strtod(row.Cell("load_n").c_str(), nullptr);
       if (!row.Cell("fault").empty()) j.fault = row.Cell("fault");
     }
     j.out = dir / "calibration.json";

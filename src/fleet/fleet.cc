@@ -43,10 +43,12 @@ bool UpToDate(const Row& row, const RowJob& job, const fs::path& row_dir) {
   try {
     const auto stamp = ReadStamp(row_dir);
     if (!stamp) return false;
-    if (stamp->at("row") != json(row.cells) || stamp->at("options") != job.options_key) return false;
+    if (stamp->at("row") != json(row.cells) || stamp->at("options") != job.options_key)
+      return false;
     for (const auto& f : stamp->at("files")) {
       const fs::path p = row_dir / f.at("name").get<std::string>();
-      if (!fs::is_regular_file(p) || Sha256File(p) != f.at("sha256").get<std::string>()) return false;
+      if (!fs::is_regular_file(p) || Sha256File(p) != f.at("sha256").get<std::string>())
+        return false;
     }
     const std::vector<InputChecksum> now =
         job.inputs ? internal::ChecksumInputs(job.inputs(row)) : std::vector<InputChecksum>{};
@@ -63,7 +65,8 @@ void RemoveStaleTemporaries(const fs::path& row_dir) {
   std::vector<fs::path> stale;
   for (const auto& e : fs::recursive_directory_iterator(row_dir, ec)) {
     const std::string name = e.path().filename().string();
-    if (name.size() > 1 && name[0] == '.' && name.find(".tmp.") != std::string::npos) stale.push_back(e.path());
+    if (name.size() > 1 && name[0] == '.' && name.find(".tmp.") != std::string::npos)
+      stale.push_back(e.path());
   }
   for (const auto& p : stale) fs::remove(p, ec);
 }
@@ -80,10 +83,14 @@ void CommitRow(const Row& row, const RowOutcome& o, const RowJob& job, const fs:
     WriteFileAtomic(row_dir / name, bytes);
     files.push_back({{"name", name}, {"sha256", Sha256Hex(bytes)}});
   }
-  const json stamp = {{"stamp_version", 1},        {"id", row.id},
-                      {"row", row.cells},          {"options", job.options_key},
-                      {"inputs", InputsJson(o.inputs)}, {"files", files},
-                      {"headline", o.headline},    {"version", ToolVersion()},
+  const json stamp = {{"stamp_version", 1},
+                      {"id", row.id},
+                      {"row", row.cells},
+                      {"options", job.options_key},
+                      {"inputs", InputsJson(o.inputs)},
+                      {"files", files},
+                      {"headline", o.headline},
+                      {"version", ToolVersion()},
                       {"git_commit", GitCommit()}};
   WriteFileAtomic(row_dir / kStampFile, stamp.dump(1) + "\n");
 }
@@ -96,9 +103,12 @@ std::string CsvValue(const json& v) {
 
 std::string Duration(double s) {
   char buf[64];
-  if (s < 90) std::snprintf(buf, sizeof buf, "%.0f s", s);
-  else if (s < 5400) std::snprintf(buf, sizeof buf, "%.1f min", s / 60);
-  else std::snprintf(buf, sizeof buf, "%.1f h", s / 3600);
+  if (s < 90)
+    std::snprintf(buf, sizeof buf, "%.0f s", s);
+  else if (s < 5400)
+    std::snprintf(buf, sizeof buf, "%.1f min", s / 60);
+  else
+    std::snprintf(buf, sizeof buf, "%.1f h", s / 3600);
   return buf;
 }
 
@@ -111,8 +121,9 @@ struct Failure {
 // resumed run's summary holds the rows it skipped too.
 json SummaryEntry(const Row& row, RowStatus status, const std::map<std::size_t, Failure>& failures,
                   std::size_t i, const fs::path& out_dir) {
-  json e = {{"id", row.id}, {"where", row.where}, {"status", RowStatusName(status)},
-            {"exit_code", 0}, {"error", ""}, {"headline", json::object()}, {"files", json::array()}};
+  json e = {{"id", row.id},          {"where", row.where}, {"status", RowStatusName(status)},
+            {"exit_code", 0},        {"error", ""},        {"headline", json::object()},
+            {"files", json::array()}};
   if (status == RowStatus::kInvalid) {
     e["error"] = row.error;
     e["exit_code"] = static_cast<int>(ExitCode::kData);
@@ -121,7 +132,8 @@ json SummaryEntry(const Row& row, RowStatus status, const std::map<std::size_t, 
     e["exit_code"] = failures.at(i).exit_code;
   } else if (const auto stamp = ReadStamp(out_dir / row.id)) {
     e["headline"] = stamp->at("headline");
-    for (const auto& f : stamp->at("files")) e["files"].push_back(row.id + "/" + f.at("name").get<std::string>());
+    for (const auto& f : stamp->at("files"))
+      e["files"].push_back(row.id + "/" + f.at("name").get<std::string>());
   }
   return e;
 }
@@ -137,9 +149,10 @@ void WriteSummaries(const std::vector<Row>& rows, const FleetSummary& s,
     out << "\n";
     for (std::size_t i = 0; i < rows.size(); ++i) {
       const json e = SummaryEntry(rows[i], s.status[i], failures, i, options.out_dir);
-      out << CsvCell(rows[i].id) << "," << e["status"].get<std::string>() << "," << e["exit_code"].get<int>()
-          << "," << CsvCell(e["error"].get<std::string>());
-      for (const auto& c : job.headline_columns) out << "," << CsvValue(e["headline"].value(c, json()));
+      out << CsvCell(rows[i].id) << "," << e["status"].get<std::string>() << ","
+          << e["exit_code"].get<int>() << "," << CsvCell(e["error"].get<std::string>());
+      for (const auto& c : job.headline_columns)
+        out << "," << CsvValue(e["headline"].value(c, json()));
       out << "\n";
     }
   });
@@ -155,7 +168,8 @@ void WriteSummaries(const std::vector<Row>& rows, const FleetSummary& s,
         << ",\n\"source\": " << source.dump() << ",\n\"counts\": " << json(counts).dump()
         << ",\n\"exit_code\": " << static_cast<int>(s.exit_code) << ",\n\"runs\": [";
     for (std::size_t i = 0; i < rows.size(); ++i)
-      out << (i ? ",\n" : "\n") << SummaryEntry(rows[i], s.status[i], failures, i, options.out_dir).dump();
+      out << (i ? ",\n" : "\n")
+          << SummaryEntry(rows[i], s.status[i], failures, i, options.out_dir).dump();
     out << "\n],\n\"provenance\": " << provenance.dump(1) << "\n}\n";
   });
 }
@@ -169,17 +183,22 @@ std::string Row::Cell(const std::string& column) const {
 
 const char* RowStatusName(RowStatus status) {
   switch (status) {
-    case RowStatus::kOk: return "ok";
-    case RowStatus::kSkipped: return "skipped";
-    case RowStatus::kFailed: return "failed";
-    case RowStatus::kInvalid: return "invalid";
+    case RowStatus::kOk:
+      return "ok";
+    case RowStatus::kSkipped:
+      return "skipped";
+    case RowStatus::kFailed:
+      return "failed";
+    case RowStatus::kInvalid:
+      return "invalid";
   }
   return "?";
 }
 
 void FleetOptions::Validate() const {
   if (out_dir.empty()) throw ConfigError("FleetOptions::out_dir = ''; give --out-dir DIR");
-  if (jobs < 0) throw ConfigError("FleetOptions::jobs = " + std::to_string(jobs) + "; must be >= 0");
+  if (jobs < 0)
+    throw ConfigError("FleetOptions::jobs = " + std::to_string(jobs) + "; must be >= 0");
 }
 
 bool LaunchedByMpirun() { return std::getenv("OMPI_COMM_WORLD_SIZE") != nullptr; }
@@ -225,12 +244,16 @@ FleetSummary RunFleet(const RowSource& make_rows, const RowJob& job, const Fleet
     }
   }
   if (skipped > 0)
-    progress.Report(job.tool + ": " + std::to_string(skipped) + " of " + std::to_string(rows.size()) +
+    progress.Report(job.tool + ": " + std::to_string(skipped) + " of " +
+                    std::to_string(rows.size()) +
                     " rows up to date, skipped (--force redoes them)");
   // Rows run at once in this process. Under mpirun with several ranks, rank 0 only hands out
   // and writes unless --jobs asks it to run rows too; a lone rank runs one at a time.
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-  const int jobs = options.jobs > 0 ? options.jobs : !mpi ? static_cast<int>(cores) : world.size > 1 ? 0 : 1;
+  const int jobs = options.jobs > 0 ? options.jobs
+                   : !mpi           ? static_cast<int>(cores)
+                   : world.size > 1 ? 0
+                                    : 1;
 
   std::map<std::size_t, Failure> failures;
   const auto start = std::chrono::steady_clock::now();
@@ -243,16 +266,20 @@ FleetSummary RunFleet(const RowSource& make_rows, const RowJob& job, const Fleet
       failures[o.index] = {o.error, o.exit_code};
     }
     ++finished;
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const double eta = elapsed / static_cast<double>(finished) * static_cast<double>(todo.size() - finished);
-    progress.Report(job.tool + ": [" + std::to_string(finished) + "/" + std::to_string(todo.size()) + "] " +
-                    row.id + (o.ok ? " ok" : " FAILED") + " in " + Duration(o.seconds) +
-                    (finished < todo.size() ? ", ETA " + Duration(eta) : ", done in " + Duration(elapsed)) +
-                    (o.ok ? "" : ": " + o.error));
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double eta =
+        elapsed / static_cast<double>(finished) * static_cast<double>(todo.size() - finished);
+    progress.Report(
+        job.tool + ": [" + std::to_string(finished) + "/" + std::to_string(todo.size()) + "] " +
+        row.id + (o.ok ? " ok" : " FAILED") + " in " + Duration(o.seconds) +
+        (finished < todo.size() ? ", ETA " + Duration(eta) : ", done in " + Duration(elapsed)) +
+        (o.ok ? "" : ": " + o.error));
   };
   {
     internal::Dispenser dispenser(todo);
-    const int local = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(jobs), todo.size()));
+    const int local =
+        static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(jobs), todo.size()));
     internal::LocalPool pool(
         local, [&] { return dispenser.Next(); },
         [&](std::size_t i) { return internal::ExecuteRow(rows[i], i, job); });

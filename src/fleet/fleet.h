@@ -38,7 +38,7 @@ struct RowInputs {
 
 /// How one row is done. `run` may be called concurrently from several threads and processes.
 struct RowJob {
-  std::string tool;                          ///< "calibrate": the progress and summary prefix.
+  std::string tool;  ///< "calibrate": the progress and summary prefix.
   /// Every option that shapes a row's outputs, as canonical text; a stamp with other options
   /// is out of date.
   std::string options_key;
@@ -56,8 +56,8 @@ struct FleetOptions {
   /// Rows run at once in this process; 0 = every core, or under mpirun 1 on a lone rank and
   /// none on rank 0 of several (it hands out and writes; ranks > 0 run one row at a time).
   int jobs = 0;
-  bool force = false;    ///< Redo rows that are up to date.
-  bool quiet = false;    ///< No progress on stderr.
+  bool force = false;  ///< Redo rows that are up to date.
+  bool quiet = false;  ///< No progress on stderr.
   std::string command_line;
   std::filesystem::path source;  ///< The manifest or grid file, checksummed into the summary.
   void Validate() const;
@@ -67,8 +67,8 @@ enum class RowStatus { kOk, kSkipped, kFailed, kInvalid };
 const char* RowStatusName(RowStatus status);
 
 struct FleetSummary {
-  bool coordinator = true;         ///< False on MPI ranks other than 0: they write nothing.
-  std::vector<RowStatus> status;   ///< One per row, in row order.
+  bool coordinator = true;             ///< False on MPI ranks other than 0: they write nothing.
+  std::vector<RowStatus> status;       ///< One per row, in row order.
   ExitCode exit_code = ExitCode::kOk;  ///< The first failed or invalid row's, else kOk.
 };
 

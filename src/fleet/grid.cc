@@ -24,14 +24,20 @@ bool IsString(const std::string& axis) { return axis == "bearing" || axis == "fa
 
 void CheckValue(const std::string& axis, const json& v, const std::string& where) {
   bool good = false;
-  if (IsString(axis)) good = v.is_string();
-  else if (axis == "effects") good = v.is_object();
-  else if (axis == "seed") good = v.is_number_unsigned();
-  else good = v.is_number() && std::isfinite(v.get<double>());
+  if (IsString(axis))
+    good = v.is_string();
+  else if (axis == "effects")
+    good = v.is_object();
+  else if (axis == "seed")
+    good = v.is_number_unsigned();
+  else
+    good = v.is_number() && std::isfinite(v.get<double>());
   if (!good)
     throw DataError(where + ": " + v.dump() + " is not " +
-                    (IsString(axis) ? "a string" : axis == "effects" ? "an object of effect fields"
-                     : axis == "seed" ? "an integer >= 0" : "a number"));
+                    (IsString(axis)      ? "a string"
+                     : axis == "effects" ? "an object of effect fields"
+                     : axis == "seed"    ? "an integer >= 0"
+                                         : "a number"));
 }
 
 double Rms(const std::vector<double>& x) {
@@ -44,13 +50,16 @@ std::string Label(const json& v) { return v.is_string() ? v.get<std::string>() :
 
 // One combination: its record, in the grid's format, and its parameter sidecar.
 json WriteRecord(const Row& row, const fs::path& dir, const std::string& single) {
-  const auto value = [&](const char* axis) { return json::parse(row.Cell(axis).empty() ? "null" : row.Cell(axis)); };
+  const auto value = [&](const char* axis) {
+    return json::parse(row.Cell(axis).empty() ? "null" : row.Cell(axis));
+  };
   twin::SimulateCommand cmd;
   if (!row.Cell("bearing").empty()) cmd.bearing = value("bearing").get<std::string>();
   if (!row.Cell("rpm").empty()) cmd.rpm = value("rpm").get<double>();
   if (!row.Cell("load_n").empty()) cmd.load_n = value("load_n").get<double>();
   if (!row.Cell("fault").empty()) cmd.fault = value("fault").get<std::string>();
-  if (!row.Cell("defect_width_mm").empty()) cmd.defect_width_mm = value("defect_width_mm").get<double>();
+  if (!row.Cell("defect_width_mm").empty())
+    cmd.defect_width_mm = value("defect_width_mm").get<double>();
   if (!row.Cell("seed").empty()) cmd.sim.seed = value("seed").get<std::uint64_t>();
   if (!row.Cell("duration_s").empty()) cmd.sim.duration_s = value("duration_s").get<double>();
   if (!row.Cell("fs_hz").empty()) cmd.sim.fs_hz = value("fs_hz").get<double>();
@@ -81,15 +90,19 @@ json WriteRecord(const Row& row, const fs::path& dir, const std::string& single)
   json labels = json::object();
   for (const auto& [axis, text] : row.cells) labels[axis] = json::parse(text);
   const Provenance prov;
-  const json side = {
-      {"labels", labels},
-      {"parameters", p},
-      {"sim_options",
-       {{"duration_s", cmd.sim.duration_s}, {"fs_hz", cmd.sim.fs_hz}, {"seed", cmd.sim.seed},
-        {"discard_s", cmd.sim.discard_s}}},
-      {"provenance",
-       {{"tool", prov.tool}, {"version", prov.version}, {"git_commit", prov.git_commit},
-        {"command_line", single}, {"seed", cmd.sim.seed}}}};
+  const json side = {{"labels", labels},
+                     {"parameters", p},
+                     {"sim_options",
+                      {{"duration_s", cmd.sim.duration_s},
+                       {"fs_hz", cmd.sim.fs_hz},
+                       {"seed", cmd.sim.seed},
+                       {"discard_s", cmd.sim.discard_s}}},
+                     {"provenance",
+                      {{"tool", prov.tool},
+                       {"version", prov.version},
+                       {"git_commit", prov.git_commit},
+                       {"command_line", single},
+                       {"seed", cmd.sim.seed}}}};
   WriteFileAtomic(dir / (row.id + ".params.json"), side.dump(2) + "\n");
   return json{{"samples", rec.channels.front().samples.size()},
               {"rms_horizontal_g", Rms(rec.channels[rec.ChannelIndex("horizontal")].samples)},
@@ -108,10 +121,12 @@ void WriteIndex(const std::vector<Row>& rows, const FleetSummary& s, const fs::p
       std::ifstream in(out_dir / row.id / (row.id + ".params.json"), std::ios::binary);
       const json side = json::parse(in);
       const std::string format = json::parse(row.Cell("format")).get<std::string>();
-      out << row.id << "," << row.id << "/" << row.id << (format == "cwru" ? ".mat" : ".csv") << "," << format;
+      out << row.id << "," << row.id << "/" << row.id << (format == "cwru" ? ".mat" : ".csv") << ","
+          << format;
       for (const auto& axis : GridAxes())
         out << "," << CsvCell(row.Cell(axis).empty() ? "" : Label(json::parse(row.Cell(axis))));
-      const json params = {{"parameters", side.at("parameters")}, {"sim_options", side.at("sim_options")}};
+      const json params = {{"parameters", side.at("parameters")},
+                           {"sim_options", side.at("sim_options")}};
       out << "," << CsvCell(params.dump()) << "\n";
     }
   });
@@ -120,8 +135,9 @@ void WriteIndex(const std::vector<Row>& rows, const FleetSummary& s, const fs::p
 }  // namespace
 
 const std::vector<std::string>& GridAxes() {
-  static const std::vector<std::string> axes = {"bearing", "rpm",  "load_n",     "fault", "defect_width_mm",
-                                                "effects", "seed", "duration_s", "fs_hz"};
+  static const std::vector<std::string> axes = {
+      "bearing", "rpm",  "load_n",     "fault", "defect_width_mm",
+      "effects", "seed", "duration_s", "fs_hz"};
   return axes;
 }
 
@@ -146,20 +162,24 @@ Grid ReadGrid(const fs::path& path) {
       continue;
     }
     if (std::find(GridAxes().begin(), GridAxes().end(), key) == GridAxes().end())
-      throw DataError(where + ": unknown axis (axes: bearing, rpm, load_n, fault, defect_width_mm, "
+      throw DataError(where +
+                      ": unknown axis (axes: bearing, rpm, load_n, fault, defect_width_mm, "
                       "effects, seed, duration_s, fs_hz; and format)");
   }
   std::size_t total = 1;
   for (const auto& axis : GridAxes()) {
     if (!j.contains(axis)) continue;
     const json& v = j.at(axis);
-    std::vector<json> values = v.is_array() ? std::vector<json>(v.begin(), v.end()) : std::vector<json>{v};
+    std::vector<json> values =
+        v.is_array() ? std::vector<json>(v.begin(), v.end()) : std::vector<json>{v};
     const std::string where = path.string() + ": key '" + axis + "'";
     if (values.empty()) throw DataError(where + ": empty list of values");
-    for (std::size_t k = 0; k < values.size(); ++k) CheckValue(axis, values[k], where + " value " + std::to_string(k + 1));
+    for (std::size_t k = 0; k < values.size(); ++k)
+      CheckValue(axis, values[k], where + " value " + std::to_string(k + 1));
     total *= values.size();
     if (total > kMaxCombinations)
-      throw DataError(path.string() + ": more than " + std::to_string(kMaxCombinations) + " combinations");
+      throw DataError(path.string() + ": more than " + std::to_string(kMaxCombinations) +
+                      " combinations");
     axes.emplace_back(axis, std::move(values));
   }
   const int width = std::max(4, static_cast<int>(std::to_string(total).size()));

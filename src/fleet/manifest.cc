@@ -15,8 +15,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::vector<std::string> kColumns = {"id", "dataset", "run", "folder", "format",
-                                           "bearing", "rpm", "load_n", "fault"};
+const std::vector<std::string> kColumns = {"id",      "dataset", "run",    "folder", "format",
+                                           "bearing", "rpm",     "load_n", "fault"};
 
 std::string Trim(std::string s) {
   const auto b = s.find_first_not_of(" \t");
@@ -101,8 +101,10 @@ std::string RowProblem(Row& row, const fs::path& manifest_dir, const ManifestOpt
     if (run.empty()) return "dataset '" + dataset + "' needs a run in the 'run' column";
     try {
       const fs::path r = root ? *root : fs::path(".");
-      if (ingest::CatalogRunIds(dataset).empty()) ingest::ResolveRecord(dataset, run, r);
-      else ingest::ResolveRun(dataset, run, r);
+      if (ingest::CatalogRunIds(dataset).empty())
+        ingest::ResolveRecord(dataset, run, r);
+      else
+        ingest::ResolveRun(dataset, run, r);
     } catch (const Error& e) {
       return e.what();
     }
@@ -111,7 +113,8 @@ std::string RowProblem(Row& row, const fs::path& manifest_dir, const ManifestOpt
   if (folder.empty()) return "give dataset and run, or folder";
   const fs::path p = fs::path(folder).is_absolute() ? fs::path(folder) : manifest_dir / folder;
   if (!Readable(p, o.folder_is_directory))
-    return std::string(o.folder_is_directory ? "folder" : "file") + " '" + p.string() + "' cannot be read";
+    return std::string(o.folder_is_directory ? "folder" : "file") + " '" + p.string() +
+           "' cannot be read";
   row.cells["folder"] = p.lexically_normal().string();
   try {
     if (!row.Cell("format").empty()) ingest::ParseFormat(row.Cell("format"));
@@ -122,7 +125,8 @@ std::string RowProblem(Row& row, const fs::path& manifest_dir, const ManifestOpt
     return e.what();
   }
   double v = 0;
-  if (!ParseNumber(row.Cell("rpm"), v) || !(v > 0)) return "rpm '" + row.Cell("rpm") + "' is not a number > 0";
+  if (!ParseNumber(row.Cell("rpm"), v) || !(v > 0))
+    return "rpm '" + row.Cell("rpm") + "' is not a number > 0";
   if (!row.Cell("load_n").empty() && (!ParseNumber(row.Cell("load_n"), v) || v < 0))
     return "load_n '" + row.Cell("load_n") + "' is not a number >= 0";
   return "";
@@ -157,10 +161,14 @@ std::vector<Row> ReadManifest(const fs::path& path, const ManifestOptions& optio
       for (const auto& c : header)
         if (std::find(kColumns.begin(), kColumns.end(), c) == kColumns.end())
           throw DataError(where + ": unknown column '" + c + "' (columns: " + Join(kColumns) + ")");
-      const auto has = [&](const char* c) { return std::find(header.begin(), header.end(), c) != header.end(); };
+      const auto has = [&](const char* c) {
+        return std::find(header.begin(), header.end(), c) != header.end();
+      };
       if (!has("id") || !((has("dataset") && has("run")) || has("folder")))
-        throw DataError(where + ": the header needs the columns id,dataset,run or "
-                        "id,folder,format,bearing,rpm,load_n,fault; it has " + Join(header));
+        throw DataError(where +
+                        ": the header needs the columns id,dataset,run or "
+                        "id,folder,format,bearing,rpm,load_n,fault; it has " +
+                        Join(header));
       if (std::set<std::string>(header.begin(), header.end()).size() != header.size())
         throw DataError(where + ": a column appears twice in the header");
       continue;
@@ -180,7 +188,8 @@ std::vector<Row> ReadManifest(const fs::path& path, const ManifestOptions& optio
     row.cells.erase("id");
     std::string problem = IdProblem(row.id);
     if (problem.empty() && first_line.count(row.id))
-      problem = "duplicate id '" + row.id + "' (first on line " + std::to_string(first_line[row.id]) + ")";
+      problem = "duplicate id '" + row.id + "' (first on line " +
+                std::to_string(first_line[row.id]) + ")";
     if (problem.empty()) {
       first_line[row.id] = n;
       problem = RowProblem(row, manifest_dir, options, root);

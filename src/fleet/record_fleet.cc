@@ -53,7 +53,7 @@ ManifestCommand RecordCommand(const fs::path& manifest, const FleetOptions& flee
   c.manifest = manifest;
   c.manifest_options.datasets = {"cwru", "paderborn"};  // The seeded-fault record sets.
   c.manifest_options.data_root = data_root;
-  c.manifest_options.folder_is_directory = false;       // A folder row names one record file.
+  c.manifest_options.folder_is_directory = false;  // A folder row names one record file.
   c.fleet = fleet;
   c.job.tool = tool;
   return c;
@@ -82,8 +82,12 @@ int RunSizeManifest(const SizeFleet& f) {
     j.quiet = true;
     j.print_summary = false;
     // The JSON names the single-run command that writes the same file, whatever the layout.
-    j.command_line = JoinArgs(Concat({{"size"}, RecordArgs(row), options, DataRootArgs(base.data_root),
-                                      {"--json", (out_dir / row.id / "size.json").string(), "--quiet"}}));
+    j.command_line =
+        JoinArgs(Concat({{"size"},
+                         RecordArgs(row),
+                         options,
+                         DataRootArgs(base.data_root),
+                         {"--json", (out_dir / row.id / "size.json").string(), "--quiet"}}));
     const calibrate::SizeResult r = calibrate::RunSizeJob(j);
     return nlohmann::json{{"fault", r.fault},
                           {"defect_width_mm", r.defect_width_m * 1e3},
@@ -96,10 +100,16 @@ int RunSizeManifest(const SizeFleet& f) {
 int RunUpdateManifest(const UpdateFleet& f) {
   ManifestCommand c = RecordCommand(f.manifest, f.fleet, f.base.data_root, "update");
   const update::UpdateOptions& o = f.base.options;
-  std::vector<std::string> options = {
-      "--seed", std::to_string(o.seed), "--twin-seconds", FormatValue(o.twin_duration_s),
-      "--max-steps", std::to_string(o.max_steps), "--twin-replicates", std::to_string(o.twin_replicates),
-      "--bootstrap", std::to_string(o.bootstrap_replicates)};
+  std::vector<std::string> options = {"--seed",
+                                      std::to_string(o.seed),
+                                      "--twin-seconds",
+                                      FormatValue(o.twin_duration_s),
+                                      "--max-steps",
+                                      std::to_string(o.max_steps),
+                                      "--twin-replicates",
+                                      std::to_string(o.twin_replicates),
+                                      "--bootstrap",
+                                      std::to_string(o.bootstrap_replicates)};
   if (f.base.resonator_hz > 0)
     options.insert(options.end(), {"--resonator-hz", FormatValue(f.base.resonator_hz)});
   if (!f.base.channel.empty()) options.insert(options.end(), {"--channel", f.base.channel});
@@ -118,15 +128,20 @@ int RunUpdateManifest(const UpdateFleet& f) {
     j.report_dir = dir / "report";
     j.quiet = true;
     j.print_table = false;
-    j.command_line = JoinArgs(Concat({{"update"}, RecordArgs(row), options, DataRootArgs(base.data_root),
-                                      {"--json", (out_dir / row.id / "update.json").string(), "--report",
-                                       (out_dir / row.id / "report").string(), "--quiet"}}));
+    j.command_line =
+        JoinArgs(Concat({{"update"},
+                         RecordArgs(row),
+                         options,
+                         DataRootArgs(base.data_root),
+                         {"--json", (out_dir / row.id / "update.json").string(), "--report",
+                          (out_dir / row.id / "report").string(), "--quiet"}}));
     const nlohmann::json report = update::RunUpdateJob(j);
     const nlohmann::json& first = report.at("records").at(0);
-    return nlohmann::json{{"verdict", report.at("verdict")},
-                          {"added", report.at("added").dump()},
-                          {"fault_frequency_error_before_pct", first.at("fault_frequency_error_before_pct")},
-                          {"fault_frequency_error_after_pct", first.at("fault_frequency_error_after_pct")}};
+    return nlohmann::json{
+        {"verdict", report.at("verdict")},
+        {"added", report.at("added").dump()},
+        {"fault_frequency_error_before_pct", first.at("fault_frequency_error_before_pct")},
+        {"fault_frequency_error_after_pct", first.at("fault_frequency_error_after_pct")}};
   };
   return RunManifestCommand(c);
 }

@@ -1,9 +1,9 @@
 #include "identify/identify_structure.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <iterator>
-#include <cmath>
 #include <limits>
 #include <string>
 
@@ -62,7 +62,8 @@ void StructureOptions::Validate() const {
   if (psd_segment_samples < 64) bad("psd_segment_samples", psd_segment_samples, ">= 64");
   if (!(line_spacing_hz >= 0) || !std::isfinite(line_spacing_hz))
     bad("line_spacing_hz", line_spacing_hz, "finite and >= 0");
-  if (!(min_band_hz >= 0) || !std::isfinite(min_band_hz)) bad("min_band_hz", min_band_hz, "finite and >= 0");
+  if (!(min_band_hz >= 0) || !std::isfinite(min_band_hz))
+    bad("min_band_hz", min_band_hz, "finite and >= 0");
   if (!(min_peak_to_floor >= 1)) bad("min_peak_to_floor", min_peak_to_floor, ">= 1");
   if (!(min_damping_ratio > 0)) bad("min_damping_ratio", min_damping_ratio, "> 0");
   if (!(max_damping_ratio > min_damping_ratio && max_damping_ratio < 1))
@@ -72,8 +73,9 @@ void StructureOptions::Validate() const {
 PowerSpectrum WelchPsd(std::span<const double> x, double fs_hz, long segment_samples) {
   long n = 1;
   while (2 * n <= std::min<long>(segment_samples, static_cast<long>(x.size()))) n *= 2;
-  if (n < 64) throw DataError("WelchPsd: the record has " + std::to_string(x.size()) +
-                              " samples; at least 64 are needed");
+  if (n < 64)
+    throw DataError("WelchPsd: the record has " + std::to_string(x.size()) +
+                    " samples; at least 64 are needed");
   PowerSpectrum out;
   out.segment_samples = n;
   const long hop = n / 2;
@@ -86,7 +88,8 @@ PowerSpectrum WelchPsd(std::span<const double> x, double fs_hz, long segment_sam
     for (long i = 0; i < n; ++i) mean += x[a + i];
     mean /= n;
     for (long i = 0; i < n; ++i) seg[i] = x[a + i] - mean;
-    const signal::AmplitudeSpectrum s = signal::ComputeAmplitudeSpectrum(seg, fs_hz, signal::Window::kHann);
+    const signal::AmplitudeSpectrum s =
+        signal::ComputeAmplitudeSpectrum(seg, fs_hz, signal::Window::kHann);
     if (out.psd.empty()) {
       out.psd.assign(s.size(), 0.0);
       out.frequency_hz = s.frequency_hz;
@@ -138,9 +141,11 @@ IdentifiedStructure IdentifyStructure(std::span<const double> x, double fs_hz,
   const signal::Kurtogram kg = signal::FastKurtogram(x, fs_hz, ko);
   const signal::KurtogramRow* sk = &kg.rows.front();
   for (const auto& row : kg.rows)
-    if (row.level == std::floor(row.level) && row.bandwidth_hz >= 2 * options.line_spacing_hz) sk = &row;
+    if (row.level == std::floor(row.level) && row.bandwidth_hz >= 2 * options.line_spacing_hz)
+      sk = &row;
   auto sk_at = [&](double f_hz) {
-    const std::size_t b = std::min(sk->kurtosis.size() - 1, static_cast<std::size_t>(f_hz / sk->bandwidth_hz));
+    const std::size_t b =
+        std::min(sk->kurtosis.size() - 1, static_cast<std::size_t>(f_hz / sk->bandwidth_hz));
     return sk->kurtosis[b];
   };
   const double search_lo = std::max(options.min_band_hz, 4 * df);
@@ -171,7 +176,8 @@ IdentifiedStructure IdentifyStructure(std::span<const double> x, double fs_hz,
     throw DataError("IdentifyStructure: the search band " + Num(lo) + "–" + Num(hi) +
                     " Hz holds fewer than 8 spectral bins");
   // The model is evaluated over the search band plus the smoothing half-width either side.
-  const std::size_t k_first = bins.front() > static_cast<std::size_t>(half) ? bins.front() - half : 0;
+  const std::size_t k_first =
+      bins.front() > static_cast<std::size_t>(half) ? bins.front() - half : 0;
   const std::size_t k_last = std::min(ps.psd.size() - 1, bins.back() + half);
   std::vector<double> model(k_last - k_first + 1);
   double best_err = std::numeric_limits<double>::infinity();
@@ -193,7 +199,8 @@ IdentifiedStructure IdentifyStructure(std::span<const double> x, double fs_hz,
     last_amp = amp;
     double err = 0;
     for (std::size_t k : bins) {
-      const double e = std::log(amp * sm[k - k_first] + floor) - std::log(std::max(smooth[k], 1e-300));
+      const double e =
+          std::log(amp * sm[k - k_first] + floor) - std::log(std::max(smooth[k], 1e-300));
       err += e * e;
     }
     return err;
@@ -237,7 +244,8 @@ IdentifiedStructure IdentifyStructure(std::span<const double> x, double fs_hz,
                                  best_z >= options.max_damping_ratio * (1 - 1e-9);
   fit(best_f, best_z, best_tilt);
   // |H(f0)|² = 1/(2ζ)²; the tilt is 1 near f_peak.
-  out.peak_to_floor = 1 + last_amp * std::pow(best_f / f_peak, best_tilt) / (4 * best_z * best_z) / floor;
+  out.peak_to_floor =
+      1 + last_amp * std::pow(best_f / f_peak, best_tilt) / (4 * best_z * best_z) / floor;
   out.identified = out.peak_to_floor >= options.min_peak_to_floor && !out.resonance_at_search_edge;
 
   // 3. The resonance band, where the size features are measured: ±2 half-power widths around
@@ -246,7 +254,8 @@ IdentifiedStructure IdentifyStructure(std::span<const double> x, double fs_hz,
   const double w = std::max(options.min_band_hz, 4 * best_z * best_f);
   out.band_low_hz = std::max(df, best_f - 0.5 * w);
   out.band_high_hz = std::min(0.5 * fs_hz - df, best_f + 0.5 * w);
-  out.band_energy_share = total > 0 ? BandPower(ps, out.band_low_hz, out.band_high_hz) / total : 0.0;
+  out.band_energy_share =
+      total > 0 ? BandPower(ps, out.band_low_hz, out.band_high_hz) / total : 0.0;
   out.kurtogram_low_hz = kg.best_low_hz();
   out.kurtogram_high_hz = kg.best_high_hz();
   out.kurtogram_kurtosis = kg.best_kurtosis;
@@ -260,8 +269,9 @@ double MatchBandGain(std::span<const double> twin, std::span<const double> measu
   const double pm = BandPower(WelchPsd(measured, fs_hz, 2048), low_hz, high_hz);
   // White floor σ² spread over 0..fs/2.
   const double pn = noise_std * noise_std * (high_hz - low_hz) / (0.5 * fs_hz);
-  if (!(pt > 0)) throw DataError("MatchBandGain: the twin record holds no power in " + Num(low_hz) +
-                                 "–" + Num(high_hz) + " Hz");
+  if (!(pt > 0))
+    throw DataError("MatchBandGain: the twin record holds no power in " + Num(low_hz) + "–" +
+                    Num(high_hz) + " Hz");
   return std::sqrt(std::max(0.0, pm - pn) / pt);
 }
 
@@ -276,7 +286,8 @@ void ApplyStructure(const IdentifiedStructure& s, twin::TwinParameters* p) {
   // the same mass ratio, ζ_r = ζ·sqrt(μ/m_r), μ = m_r m_p/(m_r + m_p) (docs/identify.md).
   const auto& st = p->structure;
   const double w2 = std::pow(2 * M_PI * s.resonance_hz, 2);
-  const double mp = st.pedestal_mass_kg, mr = st.resonator_mass_kg, kp = st.pedestal_stiffness_n_per_m;
+  const double mp = st.pedestal_mass_kg, mr = st.resonator_mass_kg,
+               kp = st.pedestal_stiffness_n_per_m;
   const double den = kp - (mp + mr) * w2;
   const double kr = mr * w2 * (kp - mp * w2) / den;
   if (!(den < 0) || !(kr > 0))
@@ -290,15 +301,17 @@ void ApplyStructure(const IdentifiedStructure& s, twin::TwinParameters* p) {
 }
 
 namespace {
-constexpr const char* kKeys[] = {"resonance_hz", "damping_ratio", "half_power_low_hz", "half_power_high_hz",
-                                 "band_low_hz", "band_high_hz", "band_energy_share", "kurtogram_low_hz",
-                                 "kurtogram_high_hz", "kurtogram_kurtosis",
-                                 "noise_std_g", "gain", "sample_rate_hz", "peak_to_floor"};
+constexpr const char* kKeys[] = {"resonance_hz",       "damping_ratio",    "half_power_low_hz",
+                                 "half_power_high_hz", "band_low_hz",      "band_high_hz",
+                                 "band_energy_share",  "kurtogram_low_hz", "kurtogram_high_hz",
+                                 "kurtogram_kurtosis", "noise_std_g",      "gain",
+                                 "sample_rate_hz",     "peak_to_floor"};
 double* Field(IdentifiedStructure& s, int i) {
-  double* f[] = {&s.resonance_hz, &s.damping_ratio, &s.half_power_low_hz, &s.half_power_high_hz,
-                 &s.band_low_hz, &s.band_high_hz, &s.band_energy_share, &s.kurtogram_low_hz,
-                 &s.kurtogram_high_hz, &s.kurtogram_kurtosis,
-                 &s.noise_std_g, &s.gain, &s.sample_rate_hz, &s.peak_to_floor};
+  double* f[] = {&s.resonance_hz,       &s.damping_ratio,    &s.half_power_low_hz,
+                 &s.half_power_high_hz, &s.band_low_hz,      &s.band_high_hz,
+                 &s.band_energy_share,  &s.kurtogram_low_hz, &s.kurtogram_high_hz,
+                 &s.kurtogram_kurtosis, &s.noise_std_g,      &s.gain,
+                 &s.sample_rate_hz,     &s.peak_to_floor};
   return f[i];
 }
 }  // namespace

@@ -38,24 +38,24 @@ struct StructureOptions {
 
 /// What was identified. Frequencies in Hz, accelerations in the record's unit (g).
 struct IdentifiedStructure {
-  double resonance_hz = 0.0;        ///< Centre of the SDOF fit to the smoothed power spectrum.
-  double damping_ratio = 0.0;       ///< ζ of that fit (half-power width = 2ζ·f0).
-  double half_power_low_hz = 0.0;   ///< f0·(1 − ζ), f0·(1 + ζ): the −3 dB band of the fit.
+  double resonance_hz = 0.0;       ///< Centre of the SDOF fit to the smoothed power spectrum.
+  double damping_ratio = 0.0;      ///< ζ of that fit (half-power width = 2ζ·f0).
+  double half_power_low_hz = 0.0;  ///< f0·(1 − ζ), f0·(1 + ζ): the −3 dB band of the fit.
   double half_power_high_hz = 0.0;
   /// The resonance band, where twin and measurement are compared: ±2 half-power widths
   /// around the resonance, at least min_band_hz wide.
   double band_low_hz = 0.0;
   double band_high_hz = 0.0;
-  double band_energy_share = 0.0;   ///< Share of the record's power inside the resonance band.
-  double kurtogram_low_hz = 0.0;    ///< The fast kurtogram's best band (reported, not used).
+  double band_energy_share = 0.0;  ///< Share of the record's power inside the resonance band.
+  double kurtogram_low_hz = 0.0;   ///< The fast kurtogram's best band (reported, not used).
   double kurtogram_high_hz = 0.0;
-  double kurtogram_kurtosis = 0.0;  ///< Its kurt2.
-  double noise_std_g = 0.0;         ///< White floor: σ² = median one-sided PSD × fs/2.
-  double gain = 1.0;                ///< Sensor gain written into the twin.
+  double kurtogram_kurtosis = 0.0;      ///< Its kurt2.
+  double noise_std_g = 0.0;             ///< White floor: σ² = median one-sided PSD × fs/2.
+  double gain = 1.0;                    ///< Sensor gain written into the twin.
   std::string gain_method = "assumed";  ///< "assumed" (1) or "level match".
   /// The fit's centre lies on the edge of its frequency range, or ζ on a bound of its range.
   bool resonance_at_search_edge = false;
-  double peak_to_floor = 0.0;       ///< Fitted PSD at the resonance / white floor.
+  double peak_to_floor = 0.0;  ///< Fitted PSD at the resonance / white floor.
   /// peak_to_floor >= min_peak_to_floor and not at the search edge: the record shows a
   /// resonance. Otherwise the numbers are the best fit to a spectrum without a clear one.
   bool identified = false;

@@ -14,7 +14,9 @@
 
 namespace bt::ingest {
 #ifdef BT_CATALOG_EMBEDDED
-namespace internal { extern const char kEmbeddedCatalog[]; }
+namespace internal {
+extern const char kEmbeddedCatalog[];
+}
 #endif
 
 namespace {
@@ -34,7 +36,8 @@ fs::path SourceCatalogPath() {
 
 std::string ReadCatalogFile(const fs::path& path, const std::string& how) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError("cannot read the dataset catalog '" + path.string() + "' (" + how + ")");
+  if (!in)
+    throw ConfigError("cannot read the dataset catalog '" + path.string() + "' (" + how + ")");
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
@@ -51,8 +54,9 @@ json LoadCatalog() {
     text = internal::kEmbeddedCatalog;
 #else
     origin = SourceCatalogPath().string();
-    text = ReadCatalogFile(SourceCatalogPath(), "the source checkout's copy; set $BEARINGTWIN_CATALOG "
-                                               "or build with src/ingest/catalog.cmake");
+    text = ReadCatalogFile(SourceCatalogPath(),
+                           "the source checkout's copy; set $BEARINGTWIN_CATALOG "
+                           "or build with src/ingest/catalog.cmake");
 #endif
   }
   try {
@@ -171,14 +175,17 @@ std::vector<std::string> CatalogRecordIds(const std::string& dataset) {
   const json& d = Dataset(dataset);
   std::vector<std::string> out;
   if (d.contains("records"))
-    for (auto it = d.at("records").begin(); it != d.at("records").end(); ++it) out.push_back(it.key());
+    for (auto it = d.at("records").begin(); it != d.at("records").end(); ++it)
+      out.push_back(it.key());
   return out;
 }
 
-RunSpec ResolveRun(const std::string& dataset, const std::string& run_id, const fs::path& data_root) {
+RunSpec ResolveRun(const std::string& dataset, const std::string& run_id,
+                   const fs::path& data_root) {
   const json& d = Dataset(dataset);
   if (!d.contains("runs"))
-    throw ConfigError("dataset '" + dataset + "' has no run-to-failure runs (use ResolveRecord); "
+    throw ConfigError("dataset '" + dataset +
+                      "' has no run-to-failure runs (use ResolveRecord); "
                       "datasets with runs: xjtu, femto, ims");
   const json& runs = d.at("runs");
   std::string id = run_id;
@@ -188,7 +195,8 @@ RunSpec ResolveRun(const std::string& dataset, const std::string& run_id, const 
       if (it->at("folder").get<std::string>() == run_id) id = it.key();
   }
   if (!runs.contains(id))
-    throw ConfigError("unknown " + dataset + " run '" + run_id + "'; the catalog has " + JoinKeys(runs));
+    throw ConfigError("unknown " + dataset + " run '" + run_id + "'; the catalog has " +
+                      JoinKeys(runs));
   const json& run = runs.at(id);
 
   RunSpec spec;
@@ -203,15 +211,17 @@ RunSpec ResolveRun(const std::string& dataset, const std::string& run_id, const 
   spec.failure_threshold_g = d.value("failure_threshold_g", 0.0);
   if (run.contains("failed_element"))
     spec.failed_element = ParseFaultType(run.at("failed_element").get<std::string>());
-  const json& cond = run.contains("condition") ? d.at("conditions").at(run.at("condition").get<std::string>())
-                                               : d.at("condition");
+  const json& cond = run.contains("condition")
+                         ? d.at("conditions").at(run.at("condition").get<std::string>())
+                         : d.at("condition");
   spec.condition.shaft_speed_hz = cond.at("shaft_speed_hz").get<double>();
   spec.condition.radial_load_n = cond.at("radial_load_n").get<double>();
 
   for (const auto& top : Strings(d.at("folders"))) {
     const fs::path base = data_root / top;
     if (dataset == "xjtu") {
-      spec.searched.push_back(base / run.at("condition").get<std::string>() / run.at("folder").get<std::string>());
+      spec.searched.push_back(base / run.at("condition").get<std::string>() /
+                              run.at("folder").get<std::string>());
     } else if (dataset == "femto") {
       for (const auto& set : Strings(run.at("sets")))
         spec.searched.push_back(base / set / run.at("folder").get<std::string>());
@@ -238,7 +248,8 @@ RecordSpec ResolveRecord(const std::string& dataset, const std::string& record_i
   if (dataset == "cwru") {
     const json& records = d.at("records");
     if (!records.contains(id))
-      throw ConfigError("unknown cwru record '" + record_id + "'; the catalog has " + JoinKeys(records));
+      throw ConfigError("unknown cwru record '" + record_id + "'; the catalog has " +
+                        JoinKeys(records));
     const json& r = records.at(id);
     spec.bearing = CatalogBearing(r.at("bearing").get<std::string>());
     spec.condition.shaft_speed_hz = r.at("nominal_rpm").get<double>() / 60.0;
@@ -253,14 +264,15 @@ RecordSpec ResolveRecord(const std::string& dataset, const std::string& record_i
     const json& codes = d.at("bearings");
     const auto last = id.rfind('_');
     const std::string setting = id.substr(0, std::min<std::size_t>(11, id.size()));
-    const std::string code = (id.size() > 12 && last != std::string::npos && last > 12)
-                                 ? id.substr(12, last - 12) : "";
+    const std::string code =
+        (id.size() > 12 && last != std::string::npos && last > 12) ? id.substr(12, last - 12) : "";
     int rep = 0;
     if (last != std::string::npos && last + 1 < id.size()) rep = std::atoi(id.c_str() + last + 1);
     if (id.size() < 14 || id[11] != '_' || !settings.contains(setting) || !codes.contains(code) ||
         rep < 1 || rep > d.at("repetitions").get<int>())
-      throw ConfigError("paderborn record '" + record_id + "' is not <setting>_<code>_<1..20>; settings: " +
-                        JoinKeys(settings) + "; codes: " + JoinKeys(codes));
+      throw ConfigError("paderborn record '" + record_id +
+                        "' is not <setting>_<code>_<1..20>; settings: " + JoinKeys(settings) +
+                        "; codes: " + JoinKeys(codes));
     const json& s = settings.at(setting);
     const json& b = codes.at(code);
     spec.bearing = CatalogBearing(b.at("bearing").get<std::string>());
@@ -274,7 +286,8 @@ RecordSpec ResolveRecord(const std::string& dataset, const std::string& record_i
       spec.searched.push_back(data_root / top / (id + ".mat"));
     }
   } else {
-    throw ConfigError("dataset '" + dataset + "' has no one-off records (use ResolveRun); "
+    throw ConfigError("dataset '" + dataset +
+                      "' has no one-off records (use ResolveRun); "
                       "datasets with records: cwru, paderborn");
   }
   spec.file = FirstExisting(spec.searched, /*want_dir=*/false);
@@ -287,8 +300,9 @@ std::string MissingDataHelp(const std::string& dataset) {
   for (const auto& f : Strings(d.at("folders"))) folders += (folders.empty() ? "" : ", ") + f;
   const auto root = ResolveDataRoot();
   return d.at("name").get<std::string>() + " (" + dataset + ") is expected under the data root " +
-         (root ? "'" + root->string() + "'" : std::string("(none found)")) + " in one of the folders " +
-         folders + ", laid out as " + d.at("layout").get<std::string>() + ". " + DataRootHelp() +
+         (root ? "'" + root->string() + "'" : std::string("(none found)")) +
+         " in one of the folders " + folders + ", laid out as " +
+         d.at("layout").get<std::string>() + ". " + DataRootHelp() +
          " Get the data from: " + d.at("publisher").get<std::string>() + "; " +
          d.at("download").get<std::string>() + ".";
 }
@@ -296,15 +310,16 @@ std::string MissingDataHelp(const std::string& dataset) {
 void RequireRunData(const RunSpec& run) {
   std::error_code ec;
   if (fs::is_directory(run.folder, ec)) return;
-  throw DataError("missing run folder for " + run.dataset + " run " + run.run_id + "; looked at:" +
-                  JoinPaths(run.searched) + "\n" + MissingDataHelp(run.dataset));
+  throw DataError("missing run folder for " + run.dataset + " run " + run.run_id +
+                  "; looked at:" + JoinPaths(run.searched) + "\n" + MissingDataHelp(run.dataset));
 }
 
 void RequireRecordData(const RecordSpec& record) {
   std::error_code ec;
   if (fs::is_regular_file(record.file, ec)) return;
-  throw DataError("missing file for " + record.dataset + " record " + record.record_id + "; looked at:" +
-                  JoinPaths(record.searched) + "\n" + MissingDataHelp(record.dataset));
+  throw DataError("missing file for " + record.dataset + " record " + record.record_id +
+                  "; looked at:" + JoinPaths(record.searched) + "\n" +
+                  MissingDataHelp(record.dataset));
 }
 
 }  // namespace bt::ingest

@@ -22,16 +22,16 @@ std::vector<std::string> CatalogBearingIds();
 
 /// A run-to-failure run: ("xjtu", "2_5"), ("femto", "1_2"), ("ims", "2").
 struct RunSpec {
-  std::string dataset, run_id;         ///< run_id normalised: "2_5", never "Bearing2_5".
+  std::string dataset, run_id;  ///< run_id normalised: "2_5", never "Bearing2_5".
   Format format = Format::kXjtu;
-  std::filesystem::path folder;        ///< Resolved under the data root (may not exist).
+  std::filesystem::path folder;  ///< Resolved under the data root (may not exist).
   BearingGeometry bearing;
   OperatingCondition condition;
   FaultType failed_element = FaultType::kUnknown;
   double sample_rate_hz = 0;
-  long expected_snapshots = 0;         ///< From the catalog (0 = unknown).
-  double snapshot_interval_s = 0;      ///< 60 XJTU, 10 FEMTO, 600 IMS.
-  long snapshot_length = 0;            ///< 32768 XJTU, 2560 FEMTO, 20480 IMS.
+  long expected_snapshots = 0;     ///< From the catalog (0 = unknown).
+  double snapshot_interval_s = 0;  ///< 60 XJTU, 10 FEMTO, 600 IMS.
+  long snapshot_length = 0;        ///< 32768 XJTU, 2560 FEMTO, 20480 IMS.
   /// The dataset's own end-of-test rule, a vibration amplitude [g] (FEMTO: 20); 0 = none.
   double failure_threshold_g = 0;
   std::vector<std::filesystem::path> searched;  ///< Every folder looked at, best first.
@@ -48,13 +48,13 @@ std::vector<std::string> CatalogRunIds(const std::string& dataset);
 struct RecordSpec {
   std::string dataset, record_id;
   Format format = Format::kCwru;
-  std::filesystem::path file;          ///< Resolved under the data root (may not exist).
+  std::filesystem::path file;  ///< Resolved under the data root (may not exist).
   BearingGeometry bearing;
-  OperatingCondition condition;        ///< Nominal speed (the file's own RPM may differ).
+  OperatingCondition condition;  ///< Nominal speed (the file's own RPM may differ).
   FaultType fault = FaultType::kUnknown;
   double fault_size_m = 0;
   double sample_rate_hz = 0;
-  std::string channel;                 ///< The channel the record is about: "DE", "vibration_1".
+  std::string channel;  ///< The channel the record is about: "DE", "vibration_1".
   std::vector<std::filesystem::path> searched;  ///< Every file looked at, best first.
 };
 

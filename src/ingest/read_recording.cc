@@ -18,11 +18,16 @@ namespace fs = std::filesystem;
 
 const char* FormatName(Format format) {
   switch (format) {
-    case Format::kXjtu: return "xjtu";
-    case Format::kFemto: return "femto";
-    case Format::kCwru: return "cwru";
-    case Format::kIms: return "ims";
-    case Format::kPaderborn: return "paderborn";
+    case Format::kXjtu:
+      return "xjtu";
+    case Format::kFemto:
+      return "femto";
+    case Format::kCwru:
+      return "cwru";
+    case Format::kIms:
+      return "ims";
+    case Format::kPaderborn:
+      return "paderborn";
   }
   return "unknown";
 }
@@ -30,7 +35,8 @@ const char* FormatName(Format format) {
 Format ParseFormat(const std::string& name) {
   for (Format f : {Format::kXjtu, Format::kFemto, Format::kCwru, Format::kIms, Format::kPaderborn})
     if (name == FormatName(f)) return f;
-  throw ConfigError("unknown format '" + name + "'; expected one of xjtu, femto, cwru, ims, paderborn");
+  throw ConfigError("unknown format '" + name +
+                    "'; expected one of xjtu, femto, cwru, ims, paderborn");
 }
 
 void ReadOptions::Validate() const {
@@ -40,28 +46,36 @@ void ReadOptions::Validate() const {
   if (max_rows < 1)
     throw ConfigError("ReadOptions::max_rows = " + std::to_string(max_rows) + "; must be >= 1");
   if (max_snapshots < 1)
-    throw ConfigError("ReadOptions::max_snapshots = " + std::to_string(max_snapshots) + "; must be >= 1");
+    throw ConfigError("ReadOptions::max_snapshots = " + std::to_string(max_snapshots) +
+                      "; must be >= 1");
 }
 
 std::vector<SnapshotRef> Reader::ListRun(const fs::path& dir) const {
   // One-off record formats have no snapshot numbers: list the .mat files in name order.
-  auto refs = internal::ListNumberedSnapshots(dir, "*.mat", [](const fs::path& p) -> std::optional<long> {
-    if (p.extension() != ".mat") return std::nullopt;
-    return -1;  // Numbered below, after sorting by name.
+  auto refs =
+      internal::ListNumberedSnapshots(dir, "*.mat", [](const fs::path& p) -> std::optional<long> {
+        if (p.extension() != ".mat") return std::nullopt;
+        return -1;  // Numbered below, after sorting by name.
+      });
+  std::sort(refs.begin(), refs.end(), [](const SnapshotRef& a, const SnapshotRef& b) {
+    return a.path.filename() < b.path.filename();
   });
-  std::sort(refs.begin(), refs.end(),
-            [](const SnapshotRef& a, const SnapshotRef& b) { return a.path.filename() < b.path.filename(); });
   for (std::size_t i = 0; i < refs.size(); ++i) refs[i].index = static_cast<long>(i) + 1;
   return refs;
 }
 
 std::unique_ptr<Reader> MakeReader(Format format) {
   switch (format) {
-    case Format::kXjtu: return internal::MakeXjtuReader();
-    case Format::kFemto: return internal::MakeFemtoReader();
-    case Format::kCwru: return internal::MakeCwruReader();
-    case Format::kIms: return internal::MakeImsReader();
-    case Format::kPaderborn: return internal::MakePaderbornReader();
+    case Format::kXjtu:
+      return internal::MakeXjtuReader();
+    case Format::kFemto:
+      return internal::MakeFemtoReader();
+    case Format::kCwru:
+      return internal::MakeCwruReader();
+    case Format::kIms:
+      return internal::MakeImsReader();
+    case Format::kPaderborn:
+      return internal::MakePaderbornReader();
   }
   BT_DEMAND(false);
 }
@@ -84,8 +98,8 @@ bool IsImsTimestamp(const std::string& name) {
 
 bool IsPaderbornStem(const std::string& s) {
   // N15_M07_F10_KA01_1
-  return s.size() >= 16 && s[0] == 'N' && s[3] == '_' && s[4] == 'M' && s[7] == '_' && s[8] == 'F' &&
-         s[11] == '_' && s[12] == 'K';
+  return s.size() >= 16 && s[0] == 'N' && s[3] == '_' && s[4] == 'M' && s[7] == '_' &&
+         s[8] == 'F' && s[11] == '_' && s[12] == 'K';
 }
 
 std::size_t CountNumericFields(const std::string& line, char sep) {
@@ -112,13 +126,14 @@ Format GuessFormat(const fs::path& file) {
     const auto mat = internal::MatFile::OpenRead(file);
     for (const auto& v : mat.variable_names()) {
       const auto n = v.size();
-      if (v.size() > 8 && v[0] == 'X' && (v.compare(n - 8, 8, "_DE_time") == 0 ||
-                                          v.compare(n - 8, 8, "_FE_time") == 0 ||
-                                          v.compare(n - 8, 8, "_BA_time") == 0))
+      if (v.size() > 8 && v[0] == 'X' &&
+          (v.compare(n - 8, 8, "_DE_time") == 0 || v.compare(n - 8, 8, "_FE_time") == 0 ||
+           v.compare(n - 8, 8, "_BA_time") == 0))
         return Format::kCwru;
     }
     if (mat.variable_names().size() == 1 && mat.Has(stem)) return Format::kPaderborn;
-    throw DataError(where + ": a .mat file with neither CWRU variables (X<nnn>_DE_time) nor a "
+    throw DataError(where +
+                    ": a .mat file with neither CWRU variables (X<nnn>_DE_time) nor a "
                     "Paderborn struct named after the file; pass the format explicitly");
   }
   if (ext == ".csv" && stem.rfind("acc_", 0) == 0) return Format::kFemto;
@@ -126,7 +141,8 @@ Format GuessFormat(const fs::path& file) {
   std::string lower = first;
   for (auto& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   if (lower.rfind("horizontal_vibration_signals", 0) == 0) return Format::kXjtu;
-  if (CountNumericFields(first, ',') == 6 || CountNumericFields(first, ';') == 6) return Format::kFemto;
+  if (CountNumericFields(first, ',') == 6 || CountNumericFields(first, ';') == 6)
+    return Format::kFemto;
   const std::size_t tabs = CountNumericFields(first, '\t');
   if (tabs == 4 || tabs == 8) return Format::kIms;
   throw DataError(where + " from its name or its line 1 (\"" + first.substr(0, 60) +

@@ -25,12 +25,12 @@ const char* FormatName(Format format);
 Format ParseFormat(const std::string& name);
 
 struct ReadOptions {
-  double sample_rate_hz = 0;            ///< 0 = the format's/catalog's rate; else override.
-  std::string channel;                  ///< "" = all channels; else only this one.
-  std::size_t max_rows = 50'000'000;    ///< Refuse absurd inputs with a clear error.
+  double sample_rate_hz = 0;          ///< 0 = the format's/catalog's rate; else override.
+  std::string channel;                ///< "" = all channels; else only this one.
+  std::size_t max_rows = 50'000'000;  ///< Refuse absurd inputs with a clear error.
   /// ForEachSnapshot refuses run folders with more snapshot files (largest real run: 4448).
   std::size_t max_snapshots = 100'000;
-  void Validate() const;                ///< Throws ConfigError naming the bad field.
+  void Validate() const;  ///< Throws ConfigError naming the bad field.
 };
 
 /// One snapshot file of a run-to-failure run.
@@ -55,7 +55,8 @@ class Reader {
   /// or if two files carry the same snapshot number ("5.csv" and "05.csv").
   /// The default lists the folder's *.mat files in name order with time_s = 0.
   virtual std::vector<SnapshotRef> ListRun(const std::filesystem::path& dir) const;
-  virtual Recording Read(const std::filesystem::path& file, const ReadOptions& options = {}) const = 0;
+  virtual Recording Read(const std::filesystem::path& file,
+                         const ReadOptions& options = {}) const = 0;
 };
 
 std::unique_ptr<Reader> MakeReader(Format format);

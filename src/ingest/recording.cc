@@ -9,7 +9,8 @@ namespace bt::ingest {
 
 void BearingGeometry::Validate() const {
   const std::string owner = "BearingGeometry(" + id + ")";
-  if (!(ball_diameter_m > 0) || !std::isfinite(ball_diameter_m)) RejectOption(owner, "ball_diameter_m", ball_diameter_m, "> 0");
+  if (!(ball_diameter_m > 0) || !std::isfinite(ball_diameter_m))
+    RejectOption(owner, "ball_diameter_m", ball_diameter_m, "> 0");
   if (!(pitch_diameter_m > ball_diameter_m) || !std::isfinite(pitch_diameter_m))
     RejectOption(owner, "pitch_diameter_m", pitch_diameter_m, "> ball_diameter_m");
   if (num_balls < 3) RejectOption(owner, "num_balls", num_balls, ">= 3");
@@ -19,20 +20,28 @@ void BearingGeometry::Validate() const {
 
 const char* FaultTypeName(FaultType f) {
   switch (f) {
-    case FaultType::kNone: return "none";
-    case FaultType::kOuterRace: return "outer";
-    case FaultType::kInnerRace: return "inner";
-    case FaultType::kBall: return "ball";
-    case FaultType::kCage: return "cage";
-    case FaultType::kCombined: return "combined";
-    case FaultType::kUnknown: break;
+    case FaultType::kNone:
+      return "none";
+    case FaultType::kOuterRace:
+      return "outer";
+    case FaultType::kInnerRace:
+      return "inner";
+    case FaultType::kBall:
+      return "ball";
+    case FaultType::kCage:
+      return "cage";
+    case FaultType::kCombined:
+      return "combined";
+    case FaultType::kUnknown:
+      break;
   }
   return "unknown";
 }
 
 FaultType ParseFaultType(const std::string& name) {
-  for (FaultType f : {FaultType::kNone, FaultType::kOuterRace, FaultType::kInnerRace,
-                      FaultType::kBall, FaultType::kCage, FaultType::kCombined, FaultType::kUnknown}) {
+  for (FaultType f :
+       {FaultType::kNone, FaultType::kOuterRace, FaultType::kInnerRace, FaultType::kBall,
+        FaultType::kCage, FaultType::kCombined, FaultType::kUnknown}) {
     if (name == FaultTypeName(f)) return f;
   }
   throw ConfigError("unknown fault type '" + name +
@@ -44,7 +53,8 @@ std::size_t Recording::ChannelIndex(const std::string& name) const {
     if (channels[i].name == name) return i;
   std::string have;
   for (const auto& c : channels) have += (have.empty() ? "" : ", ") + c.name;
-  throw DataError("'" + source_file + "': no channel named '" + name + "' (channels: " + have + ")");
+  throw DataError("'" + source_file + "': no channel named '" + name + "' (channels: " + have +
+                  ")");
 }
 
 }  // namespace bt::ingest

@@ -35,20 +35,21 @@ const char* FaultTypeName(FaultType f);
 FaultType ParseFaultType(const std::string& name);
 
 struct Channel {
-  std::string name;          ///< e.g. "horizontal", "DE", "vibration_1".
-  std::string unit = "g";    ///< Acceleration unit of `samples`.
+  std::string name;        ///< e.g. "horizontal", "DE", "vibration_1".
+  std::string unit = "g";  ///< Acceleration unit of `samples`.
   std::vector<double> samples;
 };
 
 struct Recording {
   std::vector<Channel> channels;
   double sample_rate_hz = 0.0;
-  double time_s = 0.0;             ///< Start of this snapshot within its run (0 for one-off records).
+  double time_s = 0.0;  ///< Start of this snapshot within its run (0 for one-off records).
   OperatingCondition condition;
-  BearingGeometry bearing;         ///< Empty id when unknown.
+  BearingGeometry bearing;  ///< Empty id when unknown.
   FaultType fault = FaultType::kUnknown;
-  std::string source_file;         ///< Path the samples came from ("" for twin output in memory).
-  std::vector<std::string> warnings;  ///< Non-fatal issues found while reading (e.g. short snapshot).
+  std::string source_file;  ///< Path the samples came from ("" for twin output in memory).
+  std::vector<std::string>
+      warnings;  ///< Non-fatal issues found while reading (e.g. short snapshot).
 
   std::size_t num_samples() const { return channels.empty() ? 0 : channels.front().samples.size(); }
   double duration_s() const { return sample_rate_hz > 0 ? num_samples() / sample_rate_hz : 0.0; }

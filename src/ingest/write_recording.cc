@@ -25,26 +25,31 @@ void AppendNumber(std::string* out, double v) {
 }
 
 void CheckShape(const Recording& r, const fs::path& path, const char* format) {
-  if (r.channels.empty()) throw DataError("cannot write '" + path.string() + "' as " + format + ": no channels");
+  if (r.channels.empty())
+    throw DataError("cannot write '" + path.string() + "' as " + format + ": no channels");
   for (const auto& c : r.channels) {
     if (c.samples.size() != r.num_samples())
-      throw DataError("cannot write '" + path.string() + "' as " + format + ": channel '" + c.name + "' has " +
-                      std::to_string(c.samples.size()) + " samples, channel '" + r.channels.front().name +
-                      "' has " + std::to_string(r.num_samples()));
+      throw DataError("cannot write '" + path.string() + "' as " + format + ": channel '" + c.name +
+                      "' has " + std::to_string(c.samples.size()) + " samples, channel '" +
+                      r.channels.front().name + "' has " + std::to_string(r.num_samples()));
     for (double v : c.samples)
       if (!std::isfinite(v))
-        throw DataError("cannot write '" + path.string() + "': channel '" + c.name + "' holds NaN or Inf");
+        throw DataError("cannot write '" + path.string() + "': channel '" + c.name +
+                        "' holds NaN or Inf");
   }
   if (r.num_samples() == 0) throw DataError("cannot write '" + path.string() + "': no samples");
 }
 
-const Channel& Named(const Recording& r, const fs::path& path, const char* format, const std::string& name) {
+const Channel& Named(const Recording& r, const fs::path& path, const char* format,
+                     const std::string& name) {
   for (const auto& c : r.channels)
     if (c.name == name) return c;
-  throw DataError("cannot write '" + path.string() + "' as " + format + ": no channel '" + name + "'");
+  throw DataError("cannot write '" + path.string() + "' as " + format + ": no channel '" + name +
+                  "'");
 }
 
-std::string TextTable(const std::vector<const std::vector<double>*>& columns, char sep, const std::string& header) {
+std::string TextTable(const std::vector<const std::vector<double>*>& columns, char sep,
+                      const std::string& header) {
   std::string out = header;
   const std::size_t rows = columns.front()->size();
   out.reserve(header.size() + rows * columns.size() * 24);
@@ -67,7 +72,8 @@ void WriteXjtu(const fs::path& path, const Recording& r) {
 
 void WriteFemto(const fs::path& path, const Recording& r) {
   if (!(r.sample_rate_hz > 0))
-    throw DataError("cannot write '" + path.string() + "' as femto: sample_rate_hz must be > 0 for the clock columns");
+    throw DataError("cannot write '" + path.string() +
+                    "' as femto: sample_rate_hz must be > 0 for the clock columns");
   const auto& h = Named(r, path, "femto", "horizontal");
   const auto& v = Named(r, path, "femto", "vertical");
   std::string out;
@@ -92,8 +98,8 @@ void WriteFemto(const fs::path& path, const Recording& r) {
 
 void WriteIms(const fs::path& path, const Recording& r) {
   if (r.channels.size() != 4 && r.channels.size() != 8)
-    throw DataError("cannot write '" + path.string() + "' as ims: " + std::to_string(r.channels.size()) +
-                    " channels; IMS files hold 4 or 8");
+    throw DataError("cannot write '" + path.string() + "' as ims: " +
+                    std::to_string(r.channels.size()) + " channels; IMS files hold 4 or 8");
   std::vector<const std::vector<double>*> cols;
   for (const auto& c : r.channels) cols.push_back(&c.samples);
   WriteFileAtomic(path, TextTable(cols, '\t', ""));
@@ -116,8 +122,10 @@ void WriteCwru(const fs::path& path, const Recording& r) {
         std::size_t dims[2] = {c.samples.size(), 1};
         const std::string name = std::string(prefix) + "_" + c.name + "_time";
         internal::MatVarPtr var(Mat_VarCreate(name.c_str(), MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims,
-                                              const_cast<double*>(c.samples.data()), MAT_F_DONT_COPY_DATA));
-        if (!var) throw IoError("cannot create variable '" + name + "' for '" + path.string() + "'");
+                                              const_cast<double*>(c.samples.data()),
+                                              MAT_F_DONT_COPY_DATA));
+        if (!var)
+          throw IoError("cannot create variable '" + name + "' for '" + path.string() + "'");
         mat.Write(var.get());
       }
       double rpm = r.condition.shaft_speed_hz * 60.0;
@@ -141,12 +149,17 @@ void WriteCwru(const fs::path& path, const Recording& r) {
 void WriteRecording(const fs::path& path, const Recording& recording, Format format) {
   CheckShape(recording, path, FormatName(format));
   switch (format) {
-    case Format::kXjtu: return WriteXjtu(path, recording);
-    case Format::kFemto: return WriteFemto(path, recording);
-    case Format::kIms: return WriteIms(path, recording);
-    case Format::kCwru: return WriteCwru(path, recording);
+    case Format::kXjtu:
+      return WriteXjtu(path, recording);
+    case Format::kFemto:
+      return WriteFemto(path, recording);
+    case Format::kIms:
+      return WriteIms(path, recording);
+    case Format::kCwru:
+      return WriteCwru(path, recording);
     case Format::kPaderborn:
-      throw ConfigError("WriteRecording: format paderborn is not supported; use xjtu, femto, ims or cwru");
+      throw ConfigError(
+          "WriteRecording: format paderborn is not supported; use xjtu, femto, ims or cwru");
   }
   BT_DEMAND(false);
 }

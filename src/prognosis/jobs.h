@@ -16,23 +16,23 @@ namespace bt::prognosis {
 
 struct PredictJob {
   // Either a catalog run...
-  std::string dataset;                 ///< "xjtu", "femto", "ims"; "" with `folder`.
+  std::string dataset;  ///< "xjtu", "femto", "ims"; "" with `folder`.
   std::string run_id;
   std::optional<std::filesystem::path> data_root;
   // ...or a plain folder of snapshots.
   std::filesystem::path folder;
-  std::string format;                  ///< "xjtu" | "femto" | "ims".
-  std::string bearing;                 ///< Catalog bearing id.
+  std::string format;   ///< "xjtu" | "femto" | "ims".
+  std::string bearing;  ///< Catalog bearing id.
   double rpm = 0;
   double load_n = 0;
   /// Failure amplitude [g]; 0 = the catalog's rule (FEMTO: 20 g). Required otherwise.
   double threshold_g = 0;
   std::vector<std::filesystem::path> priors;  ///< calibrate JSON files of other runs.
-  std::filesystem::path json_out;      ///< "" = no JSON.
-  std::filesystem::path report_dir;    ///< "" = no report.
+  std::filesystem::path json_out;             ///< "" = no JSON.
+  std::filesystem::path report_dir;           ///< "" = no report.
   bool quiet = false;
   std::string command_line;
-  PredictOptions options;              ///< threshold_g is set from the job.
+  PredictOptions options;  ///< threshold_g is set from the job.
 };
 
 /// The fleet from calibrate JSON files (DataError naming the file).

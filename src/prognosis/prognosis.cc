@@ -117,18 +117,21 @@ FleetRun FleetRunFromCalibration(const calibrate::Calibration& c, const std::str
   FleetRun r;
   r.source = source;
   r.condition = c.run.condition;
-  r.post_fpt_life_s = c.trend.snapshots.empty() ? 0 : c.trend.snapshots.back().time_s - c.fpt_time_s;
+  r.post_fpt_life_s =
+      c.trend.snapshots.empty() ? 0 : c.trend.snapshots.back().time_s - c.fpt_time_s;
   if (!law.usable || law.covariance.size() < 2 || !(law.amplitude > 0))
     r.law_refusal = "the indicator law is not usable";
   else if (!(law.rate_per_s > 0))
     r.law_refusal = "the indicator law's rate " + F(law.rate_per_s) + " 1/s is not positive";
   else if (law.has_offset)
-    r.law_refusal = "the indicator law has an offset (priors need the seed law without offset, "
-                    "calibrate's default)";
+    r.law_refusal =
+        "the indicator law has an offset (priors need the seed law without offset, "
+        "calibrate's default)";
   if (!r.law_refusal.empty()) {
     // No law for the prior; the run still tells how long a bearing lived after its onset.
     if (!c.fpt.found || !(r.post_fpt_life_s > 0))
-      throw DataError("'" + source + "': " + r.law_refusal + " and the run has no post-FPT life, "
+      throw DataError("'" + source + "': " + r.law_refusal +
+                      " and the run has no post-FPT life, "
                       "so it cannot serve as a prior");
     r.has_law = false;
     return r;
@@ -149,7 +152,8 @@ FleetRun FleetRunFromCalibration(const calibrate::Calibration& c, const std::str
   }
   r.log_noise_var = LogResidualVar(t, z, r.log_amplitude, r.rate_per_s);
   if (!std::isfinite(r.log_noise_var))
-    throw DataError("'" + source + "': fewer than 3 snapshots after the FPT; the noise of the law "
+    throw DataError("'" + source +
+                    "': fewer than 3 snapshots after the FPT; the noise of the law "
                     "cannot be estimated");
   return r;
 }
@@ -201,7 +205,8 @@ LifeDistribution BuildLifeDistribution(const std::vector<FleetRun>& fleet,
   const double k = static_cast<double>(use.size());
   for (const FleetRun* r : use) {
     if (!(r->post_fpt_life_s > 0))
-      throw DataError("'" + r->source + "': post-FPT life " + F(r->post_fpt_life_s) + " s is not positive");
+      throw DataError("'" + r->source + "': post-FPT life " + F(r->post_fpt_life_s) +
+                      " s is not positive");
     d.sources.push_back(r->source);
     d.lives_s.push_back(r->post_fpt_life_s);
     d.log_mean += std::log(r->post_fpt_life_s) / k;
@@ -254,8 +259,11 @@ IndicatorTrend DetectIndicator(const calibrate::FeatureTrend& trend, const Predi
   const std::size_t needed = static_cast<std::size_t>(options.fpt.min_healthy_points) + 1 +
                              static_cast<std::size_t>(options.min_degradation_points);
   if (snaps.size() < needed)
-    throw DataError(where + ": only " + std::to_string(snaps.size()) + " snapshots; a prediction "
-                    "needs at least " + std::to_string(needed) + " (min_healthy_points + 1 of "
+    throw DataError(where + ": only " + std::to_string(snaps.size()) +
+                    " snapshots; a prediction "
+                    "needs at least " +
+                    std::to_string(needed) +
+                    " (min_healthy_points + 1 of "
                     "the FPT rule, then min_degradation_points)");
   for (std::size_t i = 1; i < snaps.size(); ++i)
     if (!(snaps[i].time_s > snaps[i - 1].time_s))
@@ -266,7 +274,8 @@ IndicatorTrend DetectIndicator(const calibrate::FeatureTrend& trend, const Predi
   for (const auto& ch : snaps.front().channels) {
     std::vector<double> r;
     for (const auto& s : snaps) r.push_back(s.Channel(ch.channel).rms_g);
-    const std::size_t head = std::max<std::size_t>(1, r.size() / 5), tail = std::min<std::size_t>(5, r.size());
+    const std::size_t head = std::max<std::size_t>(1, r.size() / 5),
+                      tail = std::min<std::size_t>(5, r.size());
     const double start = Median(std::vector<double>(r.begin(), r.begin() + head));
     const double rise = Median(std::vector<double>(r.end() - tail, r.end())) / start;
     if (options.channel.empty() ? rise > best : ch.channel == options.channel) {
@@ -284,9 +293,8 @@ IndicatorTrend DetectIndicator(const calibrate::FeatureTrend& trend, const Predi
 }
 
 Prediction Predict(const calibrate::FeatureTrend& trend,
-                   const ingest::OperatingCondition& condition,
-                   const std::vector<FleetRun>& fleet, const PredictOptions& options,
-                   const std::string& where) {
+                   const ingest::OperatingCondition& condition, const std::vector<FleetRun>& fleet,
+                   const PredictOptions& options, const std::string& where) {
   options.Validate();
   const auto& snaps = trend.snapshots;
   IndicatorTrend h = DetectIndicator(trend, options, where);
@@ -305,14 +313,21 @@ Prediction Predict(const calibrate::FeatureTrend& trend,
   if (with_fleet) p.life = BuildLifeDistribution(fleet, condition, options.condition_tolerance);
 
   if (!p.fpt.found) {
-    std::string bound = "no lower bound can be given without --prior (the post-FPT life of "
-                        "other runs)";
+    std::string bound =
+        "no lower bound can be given without --prior (the post-FPT life of "
+        "other runs)";
     if (with_fleet)
-      bound = "RUL at least " + F(p.life.min_life_s) + " s (the shortest post-FPT "
-              "life of the " + std::to_string(p.life.sources.size()) + " prior run(s))";
-    throw DataError(where + ": healthy at " + F(p.t_prediction_s) + " s: no first predicting "
-                    "time yet (the RMS of channel '" + p.channel + "' stays in its healthy "
-                    "band, rule " + p.fpt.rule + "); " + bound + ". No prediction is written.");
+      bound = "RUL at least " + F(p.life.min_life_s) +
+              " s (the shortest post-FPT "
+              "life of the " +
+              std::to_string(p.life.sources.size()) + " prior run(s))";
+    throw DataError(where + ": healthy at " + F(p.t_prediction_s) +
+                    " s: no first predicting "
+                    "time yet (the RMS of channel '" +
+                    p.channel +
+                    "' stays in its healthy "
+                    "band, rule " +
+                    p.fpt.rule + "); " + bound + ". No prediction is written.");
   }
   const std::size_t k0 = p.fpt.index, n = snaps.size();
   p.fpt_s = snaps[k0].time_s;
@@ -320,8 +335,10 @@ Prediction Predict(const calibrate::FeatureTrend& trend,
   const int min_points = with_prior ? 2 : options.min_degradation_points;
   if (p.num_degradation_points < min_points)
     throw DataError(where + ": the FPT is at snapshot '" + snaps[k0].file + "', leaving only " +
-                    std::to_string(p.num_degradation_points) + " snapshot(s) of degradation (at "
-                    "least " + std::to_string(min_points) + " are needed" +
+                    std::to_string(p.num_degradation_points) +
+                    " snapshot(s) of degradation (at "
+                    "least " +
+                    std::to_string(min_points) + " are needed" +
                     (with_prior ? "" : "; a --prior lowers this to 2") + ")");
 
   // Threshold on the RMS: the amplitude rule divided by the crest factor after the FPT.
@@ -374,7 +391,8 @@ Prediction Predict(const calibrate::FeatureTrend& trend,
     if (!Invert(post_prec, p.cov)) throw DataError(where + ": the posterior is singular");
     double rhs[2];
     for (int i = 0; i < 2; ++i)
-      rhs[i] = prior_prec[i][0] * p.prior.mean[0] + prior_prec[i][1] * p.prior.mean[1] + xtz[i] / noise;
+      rhs[i] =
+          prior_prec[i][0] * p.prior.mean[0] + prior_prec[i][1] * p.prior.mean[1] + xtz[i] / noise;
     p.log_amplitude = p.cov[0][0] * rhs[0] + p.cov[0][1] * rhs[1];
     p.rate_per_s = p.cov[1][0] * rhs[0] + p.cov[1][1] * rhs[1];
     p.used_prior = true;
@@ -407,9 +425,10 @@ Prediction Predict(const calibrate::FeatureTrend& trend,
     judge_r2 = !Invert(p.prior.cov, prior_prec) || xtx[1][1] / p.log_noise_var > prior_prec[1][1];
   }
   if (p.law_refusal.empty() && judge_r2 && p.r_squared < fit::kMinDegradationRSquared)
-    p.law_refusal = "no degradation trend: the law explains too little of the RMS after the FPT "
-                    "(R^2 = " + F(p.r_squared) + ", floor " + F(fit::kMinDegradationRSquared) +
-                    ", docs/fit.md section 7)";
+    p.law_refusal =
+        "no degradation trend: the law explains too little of the RMS after the FPT "
+        "(R^2 = " +
+        F(p.r_squared) + ", floor " + F(fit::kMinDegradationRSquared) + ", docs/fit.md section 7)";
   if (!p.law_refusal.empty()) {
     if (!with_fleet) throw DataError(where + ": " + p.law_refusal);
     // No law to extrapolate: the fleet's remaining life given survival to this age (§4b).
@@ -420,15 +439,17 @@ Prediction Predict(const calibrate::FeatureTrend& trend,
     p.rul_s = ConditionalRemainingLife(p.life, age, 0.5);
     p.upper95_s = ConditionalRemainingLife(p.life, age, 0.975);
     if (!std::isfinite(p.rul_s))
-      throw DataError(where + ": " + p.law_refusal + "; the age " + F(age) + " s after the FPT "
+      throw DataError(where + ": " + p.law_refusal + "; the age " + F(age) +
+                      " s after the FPT "
                       "lies beyond the fleet's life distribution");
     p.notes.push_back("fleet reliability estimate, not a law extrapolation: " + p.law_refusal +
                       "; RUL = remaining life of a log-normal fitted to the post-FPT lives of " +
                       std::to_string(p.life.sources.size()) + " prior run(s), given survival to " +
                       F(age) + " s after the FPT");
     if (!p.life.same_condition)
-      p.notes.push_back("no prior run shares this operating condition; the life distribution is "
-                        "the whole fleet's");
+      p.notes.push_back(
+          "no prior run shares this operating condition; the life distribution is "
+          "the whole fleet's");
     return p;
   }
 
@@ -444,8 +465,9 @@ Prediction Predict(const calibrate::FeatureTrend& trend,
     throw DataError(where + ": the law does not reach the threshold within " +
                     F(options.horizon_s) + " s");
   if (!std::isfinite(p.upper95_s))
-    p.notes.push_back("the upper 95% bound is unbounded: the rate is too uncertain to rule out "
-                      "that the threshold is never reached");
+    p.notes.push_back(
+        "the upper 95% bound is unbounded: the rate is too uncertain to rule out "
+        "that the threshold is never reached");
   if (with_prior && !p.prior.same_condition)
     p.notes.push_back("no prior run shares this operating condition; the prior is the whole fleet");
   return p;

@@ -20,17 +20,17 @@ namespace bt::prognosis {
 
 /// One prior run: the law calibrate fitted to it, in the log-linear parameters of the model.
 struct FleetRun {
-  std::string source;               ///< The calibration file (or a name in tests).
+  std::string source;  ///< The calibration file (or a name in tests).
   ingest::OperatingCondition condition;
-  double log_amplitude = 0;         ///< a = ln c0, c0 in m/s² at the run's FPT.
-  double rate_per_s = 0;            ///< b = c1 [1/s].
+  double log_amplitude = 0;             ///< a = ln c0, c0 in m/s² at the run's FPT.
+  double rate_per_s = 0;                ///< b = c1 [1/s].
   double cov[2][2] = {{0, 0}, {0, 0}};  ///< Of (a, b), from the fit's covariance (delta method).
-  double log_noise_var = 0;         ///< σ²: variance of ln y about the law after the FPT.
-  double post_fpt_life_s = 0;       ///< Last snapshot time − FPT time.
+  double log_noise_var = 0;             ///< σ²: variance of ln y about the law after the FPT.
+  double post_fpt_life_s = 0;           ///< Last snapshot time − FPT time.
   /// false: the run's law is not usable (flat, falling, offset); it gives its post-FPT life to
   /// the fleet's life distribution but nothing to the prior on (a, b).
   bool has_law = true;
-  std::string law_refusal;          ///< Why has_law is false.
+  std::string law_refusal;  ///< Why has_law is false.
 };
 
 /// A run whose indicator law is unusable or not growing gives a life-only run (has_law false);
@@ -42,9 +42,9 @@ FleetRun FleetRunFromCalibration(const calibrate::Calibration& c, const std::str
 struct LifeDistribution {
   std::vector<std::string> sources;
   std::vector<double> lives_s;
-  bool same_condition = false;       ///< false: no run at this condition, the whole fleet.
-  double log_mean = 0;               ///< Mean of ln L.
-  double log_sd = 0;                 ///< sqrt(sample variance of ln L + 1/k).
+  bool same_condition = false;  ///< false: no run at this condition, the whole fleet.
+  double log_mean = 0;          ///< Mean of ln L.
+  double log_sd = 0;            ///< sqrt(sample variance of ln L + 1/k).
   double min_life_s = 0;
 };
 
@@ -65,8 +65,8 @@ struct Prior {
   bool same_condition = false;       ///< false: no run at this condition, the whole fleet.
   double mean[2] = {0, 0};
   double cov[2][2] = {{0, 0}, {0, 0}};
-  double log_noise_var = 0;          ///< Median σ² of the runs.
-  double min_post_fpt_life_s = 0;    ///< Shortest post-FPT life: the healthy lower bound.
+  double log_noise_var = 0;        ///< Median σ² of the runs.
+  double min_post_fpt_life_s = 0;  ///< Shortest post-FPT life: the healthy lower bound.
 };
 
 struct PredictOptions {
@@ -93,24 +93,24 @@ inline constexpr const char* kFleetReliabilityEstimate = "fleet_reliability";
 
 struct Prediction {
   std::string estimate = kGrowthLawEstimate;
-  bool law_usable = true;            ///< false with the fleet reliability estimate.
-  std::string law_refusal;           ///< Why the law is not usable.
-  LifeDistribution life;             ///< Filled when a fleet is given.
+  bool law_usable = true;   ///< false with the fleet reliability estimate.
+  std::string law_refusal;  ///< Why the law is not usable.
+  LifeDistribution life;    ///< Filled when a fleet is given.
   std::string channel;
-  std::vector<double> time_s;        ///< Snapshot times.
-  std::vector<double> indicator_g;   ///< RMS of the channel [g].
+  std::vector<double> time_s;       ///< Snapshot times.
+  std::vector<double> indicator_g;  ///< RMS of the channel [g].
   fit::FptResult fpt;
   double fpt_s = 0;
-  double t_prediction_s = 0;         ///< Time of the last snapshot.
-  double threshold_g = 0;            ///< Failure amplitude [g].
-  double crest_factor = 0;           ///< Median peak/RMS after the FPT.
-  double threshold_rms_g = 0;        ///< threshold_g / crest_factor: the RMS at failure.
+  double t_prediction_s = 0;   ///< Time of the last snapshot.
+  double threshold_g = 0;      ///< Failure amplitude [g].
+  double crest_factor = 0;     ///< Median peak/RMS after the FPT.
+  double threshold_rms_g = 0;  ///< threshold_g / crest_factor: the RMS at failure.
   int num_degradation_points = 0;
   /// Posterior (or, without a prior, least-squares) law ln y = a + b·(t − fpt_s), y in m/s².
   double log_amplitude = 0, rate_per_s = 0;
   double cov[2][2] = {{0, 0}, {0, 0}};
   double log_noise_var = 0;
-  double r_squared = 0;              ///< Of the mean curve against the post-FPT RMS [m/s²].
+  double r_squared = 0;  ///< Of the mean curve against the post-FPT RMS [m/s²].
   bool used_prior = false;
   Prior prior;
   /// RUL = failure time − t_prediction_s: median and 95 % interval of the first passage;
@@ -122,8 +122,8 @@ struct Prediction {
 /// The indicator of a run: its channel, RMS series and FPT (found or not).
 struct IndicatorTrend {
   std::string channel;
-  std::vector<double> time_s;       ///< Snapshot times.
-  std::vector<double> rms_g;        ///< RMS of the channel [g].
+  std::vector<double> time_s;  ///< Snapshot times.
+  std::vector<double> rms_g;   ///< RMS of the channel [g].
   fit::FptResult fpt;
 };
 
@@ -143,9 +143,8 @@ Prior BuildPrior(const std::vector<FleetRun>& fleet, const ingest::OperatingCond
 /// estimate is the fleet's conditional remaining life, law_usable false), and a threshold at or
 /// below the current level.
 Prediction Predict(const calibrate::FeatureTrend& trend,
-                   const ingest::OperatingCondition& condition,
-                   const std::vector<FleetRun>& fleet, const PredictOptions& options,
-                   const std::string& where);
+                   const ingest::OperatingCondition& condition, const std::vector<FleetRun>& fleet,
+                   const PredictOptions& options, const std::string& where);
 
 /// The fitted mean indicator at run time t_s [g].
 double MeanIndicatorG(const Prediction& p, double t_s);

@@ -26,8 +26,8 @@ struct Band {
 Band MakeBand(std::size_t n, double fs_hz, double low_hz, double high_hz, double edge_fraction) {
   const double res = fs_hz / double(n);
   if (high_hz > 0.5 * fs_hz * (1 + 1e-12))
-    throw ConfigError("EnvelopeOptions::band_high_hz = " + FormatValue(high_hz) + "; must be <= fs/2 = " +
-                      FormatValue(0.5 * fs_hz));
+    throw ConfigError("EnvelopeOptions::band_high_hz = " + FormatValue(high_hz) +
+                      "; must be <= fs/2 = " + FormatValue(0.5 * fs_hz));
   Band b;
   // Bin 0 (DC) and the Nyquist bin carry no analytic-signal content; keep 1..ceil(N/2)−1.
   const double k_lo = std::max(1.0, std::ceil(low_hz / res - 1e-9));
@@ -35,7 +35,8 @@ Band MakeBand(std::size_t n, double fs_hz, double low_hz, double high_hz, double
   if (k_hi < k_lo)
     throw ConfigError("EnvelopeOptions band [" + FormatValue(low_hz) + ", " + FormatValue(high_hz) +
                       "] Hz holds no frequency bin of a " + std::to_string(n) +
-                      "-sample record at " + FormatValue(fs_hz) + " Hz (bin width " + FormatValue(res) + " Hz)");
+                      "-sample record at " + FormatValue(fs_hz) + " Hz (bin width " +
+                      FormatValue(res) + " Hz)");
   b.k_lo = std::size_t(k_lo);
   b.k_hi = std::size_t(k_hi);
   const double taper_hz = edge_fraction * (high_hz - low_hz);
@@ -91,13 +92,16 @@ void ResolveBand(std::span<const double> x, double fs_hz, const EnvelopeOptions&
 }  // namespace
 
 void EnvelopeOptions::Validate() const {
-  if (!std::isfinite(band_low_hz) || band_low_hz < 0) RejectOption("EnvelopeOptions", "band_low_hz", band_low_hz, "finite and >= 0");
+  if (!std::isfinite(band_low_hz) || band_low_hz < 0)
+    RejectOption("EnvelopeOptions", "band_low_hz", band_low_hz, "finite and >= 0");
   if (!std::isfinite(band_high_hz) || band_high_hz < 0)
     RejectOption("EnvelopeOptions", "band_high_hz", band_high_hz, "finite and >= 0");
   const bool automatic = band_low_hz == 0 && band_high_hz == 0;
   if (!automatic && !(band_high_hz > band_low_hz))
-    RejectOption("EnvelopeOptions", "band_high_hz", band_high_hz, "> band_low_hz = " + FormatValue(band_low_hz) + " (or both 0)");
-  if (!(edge_fraction >= 0 && edge_fraction <= 0.5)) RejectOption("EnvelopeOptions", "edge_fraction", edge_fraction, "in [0, 0.5]");
+    RejectOption("EnvelopeOptions", "band_high_hz", band_high_hz,
+                 "> band_low_hz = " + FormatValue(band_low_hz) + " (or both 0)");
+  if (!(edge_fraction >= 0 && edge_fraction <= 0.5))
+    RejectOption("EnvelopeOptions", "edge_fraction", edge_fraction, "in [0, 0.5]");
   if (!std::isfinite(max_frequency_hz) || max_frequency_hz < 0)
     RejectOption("EnvelopeOptions", "max_frequency_hz", max_frequency_hz, "finite and >= 0");
   kurtogram.Validate();
@@ -125,7 +129,8 @@ EnvelopeSpectrum ComputeEnvelopeSpectrum(std::span<const double> x, double fs_hz
   // Bins 0..kb−1 of the full-length DFT of |z|² are (N/M)·ehat; DC set to 0 = mean removed.
   std::size_t bins = kb;  // bin kb (the Hann kernel's right neighbour) is 0 up to rounding
   if (options.max_frequency_hz > 0)
-    bins = std::min(bins, std::size_t(std::floor(options.max_frequency_hz * double(n) / fs_hz)) + 1);
+    bins =
+        std::min(bins, std::size_t(std::floor(options.max_frequency_hz * double(n) / fs_hz)) + 1);
   bins = std::max<std::size_t>(bins, 1);
   const double scale = double(n) / double(m);
   std::vector<std::complex<double>> full(bins + 1, 0.0);
@@ -159,7 +164,8 @@ std::vector<double> ComputeSquaredEnvelope(std::span<const double> x, double fs_
   if (options.band_low_hz == 0 && options.band_high_hz == 0)
     throw ConfigError("ComputeSquaredEnvelope: EnvelopeOptions band must be given (not 0, 0)");
   const std::size_t n = x.size();
-  const Band band = MakeBand(n, fs_hz, options.band_low_hz, options.band_high_hz, options.edge_fraction);
+  const Band band =
+      MakeBand(n, fs_hz, options.band_low_hz, options.band_high_hz, options.edge_fraction);
   // Full length, no shift: the shift changes only the phase of z, not |z|².
   const ComplexBuffer y = BandSignal(RealSpectrum(x), n, band, n);
   std::vector<double> out(n);

@@ -31,7 +31,7 @@ struct EnvelopeOptions {
 /// is formed at a reduced length M ≥ 2·(band bins) (an exact trigonometric interpolation, not
 /// an approximation: |z|² has no content beyond ± band width), so the cost scales with the band.
 struct EnvelopeSpectrum : AmplitudeSpectrum {
-  double band_low_hz = 0.0;    ///< Band actually used.
+  double band_low_hz = 0.0;  ///< Band actually used.
   double band_high_hz = 0.0;
   bool band_from_kurtogram = false;
   double band_kurtosis = 0.0;  ///< Kurtogram kurt2 of the band (0 if the band was given).

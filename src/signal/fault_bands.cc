@@ -9,32 +9,45 @@ namespace bt::signal {
 
 const char* FaultFamilyName(FaultFamily family) {
   switch (family) {
-    case FaultFamily::kFtf: return "ftf";
-    case FaultFamily::kBpfo: return "bpfo";
-    case FaultFamily::kBpfi: return "bpfi";
-    case FaultFamily::kBsfSpin: return "bsf_spin";
-    case FaultFamily::kBsf2x: return "bsf_2x";
+    case FaultFamily::kFtf:
+      return "ftf";
+    case FaultFamily::kBpfo:
+      return "bpfo";
+    case FaultFamily::kBpfi:
+      return "bpfi";
+    case FaultFamily::kBsfSpin:
+      return "bsf_spin";
+    case FaultFamily::kBsf2x:
+      return "bsf_2x";
   }
   return "unknown";
 }
 
 double FamilyFundamentalHz(const FaultFrequencies& f, FaultFamily family) {
   switch (family) {
-    case FaultFamily::kFtf: return f.ftf_hz;
-    case FaultFamily::kBpfo: return f.bpfo_hz;
-    case FaultFamily::kBpfi: return f.bpfi_hz;
-    case FaultFamily::kBsfSpin: return f.bsf_spin_hz;
-    case FaultFamily::kBsf2x: return f.bsf_2x_hz;
+    case FaultFamily::kFtf:
+      return f.ftf_hz;
+    case FaultFamily::kBpfo:
+      return f.bpfo_hz;
+    case FaultFamily::kBpfi:
+      return f.bpfi_hz;
+    case FaultFamily::kBsfSpin:
+      return f.bsf_spin_hz;
+    case FaultFamily::kBsf2x:
+      return f.bsf_2x_hz;
   }
   return 0.0;
 }
 
 double FamilySidebandSpacingHz(const FaultFrequencies& f, FaultFamily family) {
   switch (family) {
-    case FaultFamily::kBpfi: return f.shaft_speed_hz;
+    case FaultFamily::kBpfi:
+      return f.shaft_speed_hz;
     case FaultFamily::kBsfSpin:
-    case FaultFamily::kBsf2x: return f.ftf_hz;
-    default: return 0.0;
+    case FaultFamily::kBsf2x:
+      return f.ftf_hz;
+    default:
+      return 0.0;
   }
 }
 
@@ -43,11 +56,11 @@ void FaultBandOptions::Validate() const {
     throw ConfigError("FaultBandOptions::num_harmonics = " + std::to_string(num_harmonics) +
                       "; must be in [1, 100]");
   if (!(relative_half_width > 0 && relative_half_width < 0.5))
-    throw ConfigError("FaultBandOptions::relative_half_width = " + std::to_string(relative_half_width) +
-                      "; must be in (0, 0.5)");
+    throw ConfigError("FaultBandOptions::relative_half_width = " +
+                      std::to_string(relative_half_width) + "; must be in (0, 0.5)");
   if (min_half_width_bins < 1)
-    throw ConfigError("FaultBandOptions::min_half_width_bins = " + std::to_string(min_half_width_bins) +
-                      "; must be >= 1");
+    throw ConfigError("FaultBandOptions::min_half_width_bins = " +
+                      std::to_string(min_half_width_bins) + "; must be >= 1");
   peak.Validate();
 }
 
@@ -56,9 +69,9 @@ void DiagnosisOptions::Validate() const {
   if (!(min_snr >= 1) || !std::isfinite(min_snr))
     throw ConfigError("DiagnosisOptions::min_snr = " + std::to_string(min_snr) + "; must be >= 1");
   if (min_detected_harmonics < 1 || min_detected_harmonics > bands.num_harmonics)
-    throw ConfigError("DiagnosisOptions::min_detected_harmonics = " +
-                      std::to_string(min_detected_harmonics) + "; must be in [1, bands.num_harmonics = " +
-                      std::to_string(bands.num_harmonics) + "]");
+    throw ConfigError(
+        "DiagnosisOptions::min_detected_harmonics = " + std::to_string(min_detected_harmonics) +
+        "; must be in [1, bands.num_harmonics = " + std::to_string(bands.num_harmonics) + "]");
 }
 
 FaultBandMetrics MeasureFaultFamily(const AmplitudeSpectrum& spectrum, double fundamental_hz,
@@ -68,8 +81,8 @@ FaultBandMetrics MeasureFaultFamily(const AmplitudeSpectrum& spectrum, double fu
     throw ConfigError("MeasureFaultFamily: fundamental_hz = " + std::to_string(fundamental_hz) +
                       "; must be finite and > 0");
   if (!(sideband_spacing_hz >= 0) || !std::isfinite(sideband_spacing_hz))
-    throw ConfigError("MeasureFaultFamily: sideband_spacing_hz = " + std::to_string(sideband_spacing_hz) +
-                      "; must be finite and >= 0");
+    throw ConfigError("MeasureFaultFamily: sideband_spacing_hz = " +
+                      std::to_string(sideband_spacing_hz) + "; must be finite and >= 0");
   FaultBandMetrics m;
   m.fundamental_hz = fundamental_hz;
   m.sideband_spacing_hz = sideband_spacing_hz;
@@ -98,8 +111,8 @@ Diagnosis DiagnoseFaultFamily(const AmplitudeSpectrum& spectrum, const FaultFreq
   options.Validate();
   Diagnosis d;
   double best = -1.0;
-  for (FaultFamily family : {FaultFamily::kBpfo, FaultFamily::kBpfi, FaultFamily::kBsf2x,
-                             FaultFamily::kFtf}) {
+  for (FaultFamily family :
+       {FaultFamily::kBpfo, FaultFamily::kBpfi, FaultFamily::kBsf2x, FaultFamily::kFtf}) {
     FamilyScore fs;
     fs.family = family;
     fs.metrics = MeasureFaultFamily(spectrum, FamilyFundamentalHz(lines, family), options.bands,

@@ -21,20 +21,20 @@ double FamilyFundamentalHz(const FaultFrequencies& f, FaultFamily family);
 double FamilySidebandSpacingHz(const FaultFrequencies& f, FaultFamily family);
 
 struct FaultBandOptions {
-  int num_harmonics = 3;               ///< Harmonics 1..K of the fundamental.
+  int num_harmonics = 3;  ///< Harmonics 1..K of the fundamental.
   /// Search half-width around k·f as a fraction of k·f (1–2% slip, Smith & Randall 2015).
   double relative_half_width = 0.02;
-  int min_half_width_bins = 2;         ///< …but never narrower than this many bins.
-  PeakOptions peak;                    ///< Noise-floor window.
+  int min_half_width_bins = 2;  ///< …but never narrower than this many bins.
+  PeakOptions peak;             ///< Noise-floor window.
   void Validate() const;
 };
 
 struct HarmonicMetrics {
-  int order = 1;                 ///< k.
-  double expected_hz = 0.0;      ///< k·fundamental.
+  int order = 1;             ///< k.
+  double expected_hz = 0.0;  ///< k·fundamental.
   SpectralPeak line;
-  SpectralPeak lower_sideband;   ///< Near k·f − spacing; found = false if no spacing.
-  SpectralPeak upper_sideband;   ///< Near k·f + spacing.
+  SpectralPeak lower_sideband;  ///< Near k·f − spacing; found = false if no spacing.
+  SpectralPeak upper_sideband;  ///< Near k·f + spacing.
 };
 
 struct FaultBandMetrics {
@@ -64,7 +64,7 @@ struct FamilyScore {
   FaultFamily family = FaultFamily::kBpfo;
   int detected_harmonics = 0;
   bool candidate = false;
-  double score = 0.0;            ///< Σ bin amplitudes of the detected harmonics.
+  double score = 0.0;  ///< Σ bin amplitudes of the detected harmonics.
   FaultBandMetrics metrics;
 };
 

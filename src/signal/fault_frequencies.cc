@@ -25,8 +25,8 @@ FaultOrders ComputeFaultOrders(const ingest::BearingGeometry& bearing) {
 FaultFrequencies ComputeFaultFrequencies(const ingest::BearingGeometry& bearing,
                                          double shaft_speed_hz) {
   if (!(shaft_speed_hz > 0) || !std::isfinite(shaft_speed_hz))
-    throw ConfigError("ComputeFaultFrequencies: shaft_speed_hz = " + std::to_string(shaft_speed_hz) +
-                      "; must be finite and > 0");
+    throw ConfigError("ComputeFaultFrequencies: shaft_speed_hz = " +
+                      std::to_string(shaft_speed_hz) + "; must be finite and > 0");
   FaultFrequencies f;
   f.orders = ComputeFaultOrders(bearing);
   f.shaft_speed_hz = shaft_speed_hz;

@@ -26,7 +26,8 @@ void FeatureOptions::Validate() const {
 }
 
 EnvelopeSpectrum ComputeFaultEnvelope(std::span<const double> x, double fs_hz,
-                                      double highest_fundamental_hz, const FeatureOptions& options) {
+                                      double highest_fundamental_hz,
+                                      const FeatureOptions& options) {
   options.Validate();
   internal::CheckSampleRate(fs_hz, "ComputeFaultEnvelope");
   if (!(highest_fundamental_hz > 0) || !std::isfinite(highest_fundamental_hz))
@@ -35,13 +36,14 @@ EnvelopeSpectrum ComputeFaultEnvelope(std::span<const double> x, double fs_hz,
   EnvelopeOptions env = options.envelope;
   const bool automatic = env.band_low_hz == 0 && env.band_high_hz == 0;
   if (automatic && options.kurtogram_fits_harmonics)
-    env.kurtogram.min_bandwidth_hz = std::max(
-        env.kurtogram.min_bandwidth_hz,
-        std::min((options.bands.num_harmonics + 1) * highest_fundamental_hz, 0.5 * fs_hz));
+    env.kurtogram.min_bandwidth_hz =
+        std::max(env.kurtogram.min_bandwidth_hz,
+                 std::min((options.bands.num_harmonics + 1) * highest_fundamental_hz, 0.5 * fs_hz));
   return ComputeEnvelopeSpectrum(x, fs_hz, env);
 }
 
-std::vector<FeatureRow> ExtractFeatures(const ingest::Recording& rec, const FeatureOptions& options) {
+std::vector<FeatureRow> ExtractFeatures(const ingest::Recording& rec,
+                                        const FeatureOptions& options) {
   options.Validate();
   internal::CheckSampleRate(rec.sample_rate_hz, "ExtractFeatures");
   std::vector<std::size_t> selected;

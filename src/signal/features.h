@@ -26,7 +26,7 @@ struct FeatureRow {
   double shaft_speed_hz = 0.0;  ///< From the recording (0 = unknown).
   TimeStats stats;
   FamilyLine ftf, bpfo, bpfi, bsf;
-  double band_low_hz = 0.0;     ///< Demodulation band of the SES; NaN when no SES was made.
+  double band_low_hz = 0.0;  ///< Demodulation band of the SES; NaN when no SES was made.
   double band_high_hz = 0.0;
 };
 
@@ -55,6 +55,7 @@ EnvelopeSpectrum ComputeFaultEnvelope(std::span<const double> x, double fs_hz,
 /// rec.condition.shaft_speed_hz > 0; without them, or when the record is too short, the family
 /// lines and the band are NaN. Throws DataError for a channel that is absent or not finite,
 /// ConfigError for bad options or a bad sample rate.
-std::vector<FeatureRow> ExtractFeatures(const ingest::Recording& rec, const FeatureOptions& options);
+std::vector<FeatureRow> ExtractFeatures(const ingest::Recording& rec,
+                                        const FeatureOptions& options);
 
 }  // namespace bt::signal

@@ -28,7 +28,8 @@ void RunFeaturesJob(const FeaturesJob& job, std::ostream& out) {
   if (!job.dataset.empty()) {
     const auto root = ResolveDataRoot(job.data_root);
     if (!root)
-      throw DataError("no data root: " + DataRootHelp() + "\n" + ingest::MissingDataHelp(job.dataset));
+      throw DataError("no data root: " + DataRootHelp() + "\n" +
+                      ingest::MissingDataHelp(job.dataset));
     if (IsRunDataset(job.dataset)) {
       const ingest::RunSpec run = ingest::ResolveRun(job.dataset, job.record_id, *root);
       ingest::RequireRunData(run);
@@ -36,9 +37,10 @@ void RunFeaturesJob(const FeaturesJob& job, std::ostream& out) {
       ro.sample_rate_hz = run.sample_rate_hz;
       ro.max_rows = job.max_rows;
       ro.max_snapshots = job.max_snapshots;
-      ingest::ForEachSnapshot(run.folder, run.format, ro, [&](const ingest::SnapshotRef&, ingest::Recording&& rec) {
-        add(rec, run.bearing, run.condition.shaft_speed_hz);
-      });
+      ingest::ForEachSnapshot(run.folder, run.format, ro,
+                              [&](const ingest::SnapshotRef&, ingest::Recording&& rec) {
+                                add(rec, run.bearing, run.condition.shaft_speed_hz);
+                              });
     } else {
       const ingest::RecordSpec spec = ingest::ResolveRecord(job.dataset, job.record_id, *root);
       ingest::RequireRecordData(spec);

@@ -12,15 +12,15 @@
 namespace bt::signal {
 
 struct FeaturesJob {
-  std::string dataset;               ///< "cwru", "xjtu", ...; with record_id.
-  std::string record_id;             ///< A record ("130") or a run ("2_5").
+  std::string dataset;    ///< "cwru", "xjtu", ...; with record_id.
+  std::string record_id;  ///< A record ("130") or a run ("2_5").
   std::optional<std::filesystem::path> data_root;
-  std::filesystem::path file;        ///< Or one file...
-  std::string format;                ///< ...in this format ("" = guess from the file).
-  std::string bearing;               ///< Catalog bearing for --file (fault lines need it).
-  double rpm = 0;                    ///< Shaft speed for --file when the file has none.
+  std::filesystem::path file;  ///< Or one file...
+  std::string format;          ///< ...in this format ("" = guess from the file).
+  std::string bearing;         ///< Catalog bearing for --file (fault lines need it).
+  double rpm = 0;              ///< Shaft speed for --file when the file has none.
   bool json = false;
-  std::size_t max_rows = 50'000'000;       ///< Input limits (docs/reliability.md).
+  std::size_t max_rows = 50'000'000;  ///< Input limits (docs/reliability.md).
   std::size_t max_snapshots = 100'000;
   FeatureOptions options;
 };

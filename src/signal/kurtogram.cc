@@ -170,8 +170,9 @@ Kurtogram FastKurtogram(std::span<const double> x, double fs_hz, const Kurtogram
   add_row(levels, w.binary[levels]);
 
   if (options.min_bandwidth_hz > 0.5 * fs_hz)
-    throw ConfigError("KurtogramOptions::min_bandwidth_hz = " + std::to_string(options.min_bandwidth_hz) +
-                      "; must be <= fs/2 = " + std::to_string(0.5 * fs_hz));
+    throw ConfigError(
+        "KurtogramOptions::min_bandwidth_hz = " + std::to_string(options.min_bandwidth_hz) +
+        "; must be <= fs/2 = " + std::to_string(0.5 * fs_hz));
   kg.best_kurtosis = -1.0;
   for (const KurtogramRow& row : kg.rows) {
     if (row.bandwidth_hz < options.min_bandwidth_hz * (1 - 1e-12)) continue;

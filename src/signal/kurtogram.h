@@ -43,7 +43,8 @@ struct Kurtogram {
 /// band signal c (− 3 for the real level-0 signal), after dropping the first 16 (transient)
 /// samples. Throws DataError if x has fewer than 256 samples (no level >= 1 exists) or is not
 /// finite; ConfigError for bad options or fs_hz.
-Kurtogram FastKurtogram(std::span<const double> x, double fs_hz, const KurtogramOptions& options = {});
+Kurtogram FastKurtogram(std::span<const double> x, double fs_hz,
+                        const KurtogramOptions& options = {});
 
 /// Windowed-sinc low-pass FIR like MATLAB's fir1(order, cutoff): order + 1 taps, Hamming window,
 /// cutoff as a fraction of Nyquist (0 < cutoff < 1), scaled to unit gain at DC.

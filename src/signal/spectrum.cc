@@ -14,8 +14,10 @@ namespace bt::signal {
 
 const char* WindowName(Window window) {
   switch (window) {
-    case Window::kRectangular: return "rectangular";
-    case Window::kHann: return "hann";
+    case Window::kRectangular:
+      return "rectangular";
+    case Window::kHann:
+      return "hann";
   }
   return "unknown";
 }
@@ -89,7 +91,8 @@ SpectralPeak FindPeak(const AmplitudeSpectrum& s, double center_hz, double half_
   const double hw = std::max(std::fabs(half_width_hz), res);
   // Bins 0 and size−1 have no two neighbours for the interpolator; leave them out.
   const long lo = std::max<long>(1, long(std::ceil((center_hz - hw) / res - 1e-9)));
-  const long hi = std::min<long>(long(s.size()) - 2, long(std::floor((center_hz + hw) / res + 1e-9)));
+  const long hi =
+      std::min<long>(long(s.size()) - 2, long(std::floor((center_hz + hw) / res + 1e-9)));
   if (lo > hi) return p;
   long k = lo;
   for (long i = lo; i <= hi; ++i)
@@ -103,7 +106,8 @@ SpectralPeak FindPeak(const AmplitudeSpectrum& s, double center_hz, double half_
 
   const double noise_hw = options.noise_half_width_hz > 0 ? options.noise_half_width_hz : 5.0 * hw;
   const long nlo = std::max<long>(1, long(std::ceil((center_hz - noise_hw) / res)));
-  const long nhi = std::min<long>(long(s.size()) - 1, long(std::floor((center_hz + noise_hw) / res)));
+  const long nhi =
+      std::min<long>(long(s.size()) - 1, long(std::floor((center_hz + noise_hw) / res)));
   std::vector<double> noise;
   for (long i = nlo; i <= nhi; ++i)
     if (std::labs(i - k) > options.noise_exclude_bins) noise.push_back(s.amplitude[i]);

@@ -21,11 +21,11 @@ const char* WindowName(Window window);
 /// A·cos(2πf t) with f on a bin reads A at that bin (off-bin, FindPeak corrects the scalloping).
 struct AmplitudeSpectrum {
   std::vector<double> frequency_hz;
-  std::vector<double> amplitude;                ///< Unit of the input signal.
-  std::vector<std::complex<double>> dft;        ///< Windowed DFT bins, unnormalised.
-  double resolution_hz = 0.0;                   ///< fs / record_length.
-  std::size_t record_length = 0;                ///< N, the DFT length behind the grid.
-  double window_sum = 0.0;                      ///< Σw over the N samples (N or N/2).
+  std::vector<double> amplitude;          ///< Unit of the input signal.
+  std::vector<std::complex<double>> dft;  ///< Windowed DFT bins, unnormalised.
+  double resolution_hz = 0.0;             ///< fs / record_length.
+  std::size_t record_length = 0;          ///< N, the DFT length behind the grid.
+  double window_sum = 0.0;                ///< Σw over the N samples (N or N/2).
   Window window = Window::kHann;
   std::size_t size() const { return amplitude.size(); }
 };
@@ -47,11 +47,11 @@ struct PeakOptions {
 /// no usable bin.
 struct SpectralPeak {
   bool found = false;
-  double frequency_hz = 0.0;  ///< Interpolated (sub-bin) frequency.
-  double amplitude = 0.0;     ///< Scalloping-corrected amplitude of the line.
-  double bin_amplitude = 0.0; ///< Amplitude of the highest bin itself.
-  double noise_floor = 0.0;   ///< Median bin amplitude of the noise window.
-  double snr = 0.0;           ///< bin_amplitude / noise_floor (a ratio, not dB).
+  double frequency_hz = 0.0;   ///< Interpolated (sub-bin) frequency.
+  double amplitude = 0.0;      ///< Scalloping-corrected amplitude of the line.
+  double bin_amplitude = 0.0;  ///< Amplitude of the highest bin itself.
+  double noise_floor = 0.0;    ///< Median bin amplitude of the noise window.
+  double snr = 0.0;            ///< bin_amplitude / noise_floor (a ratio, not dB).
   std::size_t bin = 0;
 };
 

@@ -9,16 +9,16 @@ namespace bt::signal {
 /// Kurtosis is Pearson (a Gaussian gives 3), as in Smith & Randall's CWRU tables.
 struct TimeStats {
   double mean = 0.0;
-  double std_dev = 0.0;          ///< sqrt(m2), m_k = mean((x − mean)^k).
-  double rms = 0.0;              ///< sqrt(mean(x²)), DC included.
-  double peak = 0.0;             ///< max |x|.
-  double peak_to_peak = 0.0;     ///< max x − min x.
-  double crest_factor = 0.0;     ///< peak / rms.
-  double kurtosis = 0.0;         ///< m4 / m2² (Pearson). NaN if m2 = 0.
-  double skewness = 0.0;         ///< m3 / m2^1.5. NaN if m2 = 0.
-  double shape_factor = 0.0;     ///< rms / mean(|x|).
-  double impulse_factor = 0.0;   ///< peak / mean(|x|).
-  double margin_factor = 0.0;    ///< peak / mean(sqrt|x|)² (clearance factor).
+  double std_dev = 0.0;         ///< sqrt(m2), m_k = mean((x − mean)^k).
+  double rms = 0.0;             ///< sqrt(mean(x²)), DC included.
+  double peak = 0.0;            ///< max |x|.
+  double peak_to_peak = 0.0;    ///< max x − min x.
+  double crest_factor = 0.0;    ///< peak / rms.
+  double kurtosis = 0.0;        ///< m4 / m2² (Pearson). NaN if m2 = 0.
+  double skewness = 0.0;        ///< m3 / m2^1.5. NaN if m2 = 0.
+  double shape_factor = 0.0;    ///< rms / mean(|x|).
+  double impulse_factor = 0.0;  ///< peak / mean(|x|).
+  double margin_factor = 0.0;   ///< peak / mean(sqrt|x|)² (clearance factor).
 };
 
 /// Two-pass statistics of `x`. Throws DataError if `x` is empty or holds a non-finite sample.

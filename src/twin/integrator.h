@@ -19,9 +19,9 @@ struct IntegratorOptions {
   /// caller's output spacing (Simulate() asks for output at its oversampled internal rate).
   /// When positive, the step is dt_out / ceil(dt_out / fast_max_step_s).
   double fast_max_step_s = 0;
-  double rtol = 1e-4;           ///< Reference only.
-  double atol = 1e-10;          ///< Reference only.
-  long max_steps = 0;           ///< 0 = unlimited; otherwise SolverError when exceeded.
+  double rtol = 1e-4;   ///< Reference only.
+  double atol = 1e-10;  ///< Reference only.
+  long max_steps = 0;   ///< 0 = unlimited; otherwise SolverError when exceeded.
   void Validate() const;
 };
 

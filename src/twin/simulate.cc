@@ -24,10 +24,14 @@ constexpr std::uint64_t kVerticalNoiseStream = 3;
 
 ingest::FaultType ToFaultType(DefectLocation l) {
   switch (l) {
-    case DefectLocation::kNone: return ingest::FaultType::kNone;
-    case DefectLocation::kOuterRace: return ingest::FaultType::kOuterRace;
-    case DefectLocation::kInnerRace: return ingest::FaultType::kInnerRace;
-    case DefectLocation::kBall: return ingest::FaultType::kBall;
+    case DefectLocation::kNone:
+      return ingest::FaultType::kNone;
+    case DefectLocation::kOuterRace:
+      return ingest::FaultType::kOuterRace;
+    case DefectLocation::kInnerRace:
+      return ingest::FaultType::kInnerRace;
+    case DefectLocation::kBall:
+      return ingest::FaultType::kBall;
   }
   return ingest::FaultType::kUnknown;
 }
@@ -81,11 +85,11 @@ SimulationResult SimulateWithStats(const TwinParameters& params, const SimOption
   // Wiring (docs/model.md "ports").
   DiagramBuilder builder;
   auto& motor = builder.Add<MotorShaft>(params.operating, params.effects);
-  auto& load = builder.Add<HydraulicLoad>(params.operating.radial_load_n,
-                                          params.operating.load_ramp_s);
+  auto& load =
+      builder.Add<HydraulicLoad>(params.operating.radial_load_n, params.operating.load_ramp_s);
   const double max_cage_revs = motor.MaxShaftSpeedHz() * t_end * 0.5 + 1;
-  auto& bearing = builder.Add<Bearing>(params, internal::MixSeed(options.seed, kSlipStream),
-                                       max_cage_revs);
+  auto& bearing =
+      builder.Add<Bearing>(params, internal::MixSeed(options.seed, kSlipStream), max_cage_revs);
   auto& noise_h = builder.Add<HybridNoise>(params.noise, kHorizontalNoiseStream, "noise_h");
   auto& noise_v = builder.Add<HybridNoise>(params.noise, kVerticalNoiseStream, "noise_v");
   auto& sensor_h = builder.Add<Accelerometer>(params.sensor.anti_alias_cutoff_fraction,
@@ -112,14 +116,14 @@ SimulationResult SimulateWithStats(const TwinParameters& params, const SimOption
   }
   const Diagram& d = *diagram;
   SimulationResult result;
-  result.stats = Integrate(d, 0.0, dt_int, n_int, options.integrator,
-                           [&](long k, double t, const double* x, const double* xdot) {
-                             for (std::size_t i = 0; i < ports.size(); ++i) {
-                               d.EvalContinuousOutput(*ports[i], t, x, xdot,
-                                                      recorded[i].values.data() +
-                                                          k * recorded[i].size);
-                             }
-                           });
+  result.stats =
+      Integrate(d, 0.0, dt_int, n_int, options.integrator,
+                [&](long k, double t, const double* x, const double* xdot) {
+                  for (std::size_t i = 0; i < ports.size(); ++i) {
+                    d.EvalContinuousOutput(*ports[i], t, x, xdot,
+                                           recorded[i].values.data() + k * recorded[i].size);
+                  }
+                });
 
   SampledContext ctx;
   ctx.output_rate_hz = fs;

@@ -10,20 +10,20 @@
 namespace bt::twin {
 
 struct SimOptions {
-  double duration_s = 1.0;   ///< Length of the returned recording.
-  double fs_hz = 12000.0;    ///< Output sample rate.
-  std::uint64_t seed = 0;    ///< Noise and slip; same parameters + seed → identical output.
+  double duration_s = 1.0;  ///< Length of the returned recording.
+  double fs_hz = 12000.0;   ///< Output sample rate.
+  std::uint64_t seed = 0;   ///< Noise and slip; same parameters + seed → identical output.
   IntegratorOptions integrator;
-  double discard_s = 0.0;    ///< Settling time simulated before the returned part, then dropped.
+  double discard_s = 0.0;  ///< Settling time simulated before the returned part, then dropped.
   void Validate() const;
 };
 
 struct SimulationResult {
   ingest::Recording recording;
   IntegratorStats stats;
-  int decimation = 1;             ///< M: internal rate = M·fs.
+  int decimation = 1;  ///< M: internal rate = M·fs.
   double internal_rate_hz = 0;
-  double ball_stiffness = 0;      ///< K_b used [N/m^1.5].
+  double ball_stiffness = 0;  ///< K_b used [N/m^1.5].
 };
 
 /// The internal-rate multiple M for these parameters (docs/model.md "step choice"): the

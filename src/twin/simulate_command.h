@@ -18,10 +18,10 @@ struct SimulateCommand {
   std::optional<std::filesystem::path> params_path;
   std::optional<double> rpm;
   std::optional<double> load_n;
-  std::optional<std::string> fault;           ///< none | outer | inner | ball.
+  std::optional<std::string> fault;  ///< none | outer | inner | ball.
   std::optional<double> defect_width_mm;
   std::optional<double> defect_depth_mm;
-  std::optional<double> ramp_s;               ///< Motor and load ramp (0 = none).
+  std::optional<double> ramp_s;  ///< Motor and load ramp (0 = none).
   SimOptions sim;
   std::filesystem::path out_csv;
   void Validate() const;

@@ -21,8 +21,8 @@ bool Finite(double v) { return std::isfinite(v); }
 bool Positive(double v) { return Finite(v) && v > 0; }
 bool NonNegative(double v) { return Finite(v) && v >= 0; }
 
-#define BT_CHECK_FIELD(strct, field, cond, rule) \
-  do {                                           \
+#define BT_CHECK_FIELD(strct, field, cond, rule)     \
+  do {                                               \
     if (!(cond)) Reject(strct, #field, field, rule); \
   } while (0)
 
@@ -41,8 +41,7 @@ void StructureParameters::Validate() const {
                  "finite and >= 0");
   BT_CHECK_FIELD(s, resonator_mass_kg, Positive(resonator_mass_kg), "finite and > 0");
   BT_CHECK_FIELD(s, resonator_frequency_hz,
-                 Positive(resonator_frequency_hz) && resonator_frequency_hz <= 1e6,
-                 "in (0, 1e6]");
+                 Positive(resonator_frequency_hz) && resonator_frequency_hz <= 1e6, "in (0, 1e6]");
   BT_CHECK_FIELD(s, resonator_damping_ratio,
                  NonNegative(resonator_damping_ratio) && resonator_damping_ratio < 1, "in [0, 1)");
   BT_CHECK_FIELD(s, gravity_m_per_s2, NonNegative(gravity_m_per_s2), "finite and >= 0");
@@ -120,8 +119,8 @@ void EffectParameters::Validate() const {
   BT_CHECK_FIELD(s, speed_fluctuation_hz, Positive(speed_fluctuation_hz), "finite and > 0");
   BT_CHECK_FIELD(s, load_modulation_index,
                  NonNegative(load_modulation_index) && load_modulation_index <= 1, "in [0, 1]");
-  BT_CHECK_FIELD(s, contact_angle_shift_rad, Finite(contact_angle_shift_rad) &&
-                     std::abs(contact_angle_shift_rad) <= 0.7,
+  BT_CHECK_FIELD(s, contact_angle_shift_rad,
+                 Finite(contact_angle_shift_rad) && std::abs(contact_angle_shift_rad) <= 0.7,
                  "finite with |value| <= 0.7");
   BT_CHECK_FIELD(s, line_frequency_hz, Positive(line_frequency_hz), "finite and > 0");
   for (double a : line_harmonic_amplitudes_g) {
@@ -187,7 +186,7 @@ TwinParameters DefaultTwinParameters(const std::string& bearing_id) {
     p.operating.shaft_speed_hz = 1500.0 / 60;  // Paderborn N15.
     p.operating.radial_load_n = 1000;          // Paderborn F10.
   } else if (bearing_id == "uer204") {
-    p.operating.shaft_speed_hz = 37.5;         // XJTU-SY condition 2 (Bearing2_5).
+    p.operating.shaft_speed_hz = 37.5;  // XJTU-SY condition 2 (Bearing2_5).
     p.operating.radial_load_n = 11000;
   } else {
     throw ConfigError("DefaultTwinParameters: bearing_id = '" + bearing_id +
@@ -243,9 +242,9 @@ double EffectiveBallStiffness(const TwinParameters& p) {
 
 FaultOrders TwinFaultOrders(const TwinParameters& p) {
   const auto& g = p.geometry;
-  const double r =
-      g.ball_diameter_m * std::cos(g.contact_angle_rad + p.effects.contact_angle_shift_rad) /
-      g.pitch_diameter_m;
+  const double r = g.ball_diameter_m *
+                   std::cos(g.contact_angle_rad + p.effects.contact_angle_shift_rad) /
+                   g.pitch_diameter_m;
   FaultOrders o;
   o.ftf = 0.5 * (1 - r);
   o.bpfo = g.num_balls * o.ftf;

@@ -76,8 +76,10 @@ void Read(const json& j, const char* key, T* out) {
   if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
     // get<int>() of 1e30 or 9.5 would convert silently (or with undefined behaviour).
     if (!v.is_number_integer() || v.get<long long>() < std::numeric_limits<T>::min() ||
-        (v.is_number_unsigned() ? v.get<unsigned long long>() > static_cast<unsigned long long>(std::numeric_limits<T>::max())
-                                : v.get<long long>() > static_cast<long long>(std::numeric_limits<T>::max())))
+        (v.is_number_unsigned()
+             ? v.get<unsigned long long>() >
+                   static_cast<unsigned long long>(std::numeric_limits<T>::max())
+             : v.get<long long>() > static_cast<long long>(std::numeric_limits<T>::max())))
       throw ConfigError(std::string("TwinParameters JSON: key \"") + key + "\" = " + v.dump() +
                         "; must be an integer in range");
   }
@@ -175,8 +177,9 @@ void from_json(const json& j, TwinParameters& out) {
                         "; must be " + std::to_string(kTwinParametersSchemaVersion));
     }
     const json& g = j.at("geometry");
-    RequireExactKeys(g, {"id", "ball_diameter_m", "pitch_diameter_m", "num_balls",
-                         "contact_angle_rad"}, "$.geometry");
+    RequireExactKeys(
+        g, {"id", "ball_diameter_m", "pitch_diameter_m", "num_balls", "contact_angle_rad"},
+        "$.geometry");
     Read(g, "id", &p.geometry.id);
     Read(g, "ball_diameter_m", &p.geometry.ball_diameter_m);
     Read(g, "pitch_diameter_m", &p.geometry.pitch_diameter_m);
@@ -184,11 +187,12 @@ void from_json(const json& j, TwinParameters& out) {
     Read(g, "contact_angle_rad", &p.geometry.contact_angle_rad);
 
     const json& s = j.at("structure");
-    RequireExactKeys(s, {"shaft_mass_kg", "shaft_stiffness_n_per_m", "shaft_damping_n_s_per_m",
-                         "pedestal_mass_kg", "pedestal_stiffness_n_per_m",
-                         "pedestal_damping_n_s_per_m", "resonator_mass_kg",
-                         "resonator_frequency_hz", "resonator_damping_ratio", "gravity_m_per_s2"},
-                     "$.structure");
+    RequireExactKeys(
+        s,
+        {"shaft_mass_kg", "shaft_stiffness_n_per_m", "shaft_damping_n_s_per_m", "pedestal_mass_kg",
+         "pedestal_stiffness_n_per_m", "pedestal_damping_n_s_per_m", "resonator_mass_kg",
+         "resonator_frequency_hz", "resonator_damping_ratio", "gravity_m_per_s2"},
+        "$.structure");
     auto& st = p.structure;
     Read(s, "shaft_mass_kg", &st.shaft_mass_kg);
     Read(s, "shaft_stiffness_n_per_m", &st.shaft_stiffness_n_per_m);
@@ -209,8 +213,10 @@ void from_json(const json& j, TwinParameters& out) {
     Read(c, "radial_clearance_m", &p.contact.radial_clearance_m);
 
     const json& d = j.at("defect");
-    RequireExactKeys(d, {"location", "width_m", "depth_m", "angle_rad", "ball_index", "profile",
-                         "ramp_fraction"}, "$.defect");
+    RequireExactKeys(
+        d,
+        {"location", "width_m", "depth_m", "angle_rad", "ball_index", "profile", "ramp_fraction"},
+        "$.defect");
     p.defect.location = Parse(kLocations, d.at("location"), "$.defect.location");
     Read(d, "width_m", &p.defect.width_m);
     Read(d, "depth_m", &p.defect.depth_m);
@@ -221,9 +227,9 @@ void from_json(const json& j, TwinParameters& out) {
 
     const json& o = j.at("operating");
     // "bearing_carries_load" may be absent (files written before issue 11: false).
-    std::vector<std::string> operating_keys = {"shaft_speed_hz", "speed_profile", "speed_ramp_s",
-                                               "speed_series_time_s", "speed_series_hz",
-                                               "radial_load_n", "load_ramp_s"};
+    std::vector<std::string> operating_keys = {
+        "shaft_speed_hz",  "speed_profile", "speed_ramp_s", "speed_series_time_s",
+        "speed_series_hz", "radial_load_n", "load_ramp_s"};
     if (o.is_object() && o.contains("bearing_carries_load"))
       operating_keys.push_back("bearing_carries_load");
     RequireExactKeys(o, operating_keys, "$.operating");
@@ -239,10 +245,11 @@ void from_json(const json& j, TwinParameters& out) {
       Read(o, "bearing_carries_load", &p.operating.bearing_carries_load);
 
     const json& e = j.at("effects");
-    RequireExactKeys(e, {"slip_std_fraction", "unbalance_kg_m", "misalignment_force_n",
-                         "speed_fluctuation_fraction", "speed_fluctuation_hz",
-                         "load_modulation_index", "contact_angle_shift_rad", "line_frequency_hz",
-                         "line_harmonic_amplitudes_g"}, "$.effects");
+    RequireExactKeys(e,
+                     {"slip_std_fraction", "unbalance_kg_m", "misalignment_force_n",
+                      "speed_fluctuation_fraction", "speed_fluctuation_hz", "load_modulation_index",
+                      "contact_angle_shift_rad", "line_frequency_hz", "line_harmonic_amplitudes_g"},
+                     "$.effects");
     auto& ef = p.effects;
     Read(e, "slip_std_fraction", &ef.slip_std_fraction);
     Read(e, "unbalance_kg_m", &ef.unbalance_kg_m);
@@ -255,8 +262,7 @@ void from_json(const json& j, TwinParameters& out) {
     Read(e, "line_harmonic_amplitudes_g", &ef.line_harmonic_amplitudes_g);
 
     const json& n = j.at("noise");
-    RequireExactKeys(n, {"gaussian_std_g", "bandlimited_psd_g2_per_hz", "bandwidth_hz"},
-                     "$.noise");
+    RequireExactKeys(n, {"gaussian_std_g", "bandlimited_psd_g2_per_hz", "bandwidth_hz"}, "$.noise");
     Read(n, "gaussian_std_g", &p.noise.gaussian_std_g);
     Read(n, "bandlimited_psd_g2_per_hz", &p.noise.bandlimited_psd_g2_per_hz);
     Read(n, "bandwidth_hz", &p.noise.bandwidth_hz);
@@ -267,8 +273,9 @@ void from_json(const json& j, TwinParameters& out) {
       Read(se, "gain", &p.sensor.gain);
       se.erase("gain");
     }
-    RequireExactKeys(se, {"horizontal_dof", "vertical_dof", "anti_alias_cutoff_fraction",
-                          "max_omega_step"}, "$.sensor");
+    RequireExactKeys(
+        se, {"horizontal_dof", "vertical_dof", "anti_alias_cutoff_fraction", "max_omega_step"},
+        "$.sensor");
     p.sensor.horizontal_dof = Parse(kDofs, se.at("horizontal_dof"), "$.sensor.horizontal_dof");
     p.sensor.vertical_dof = Parse(kDofs, se.at("vertical_dof"), "$.sensor.vertical_dof");
     Read(se, "anti_alias_cutoff_fraction", &p.sensor.anti_alias_cutoff_fraction);

@@ -24,14 +24,17 @@ bool AnyDetected(const std::vector<Line>& lines) {
 double RatioForOrder(Family family, double order, const ingest::BearingGeometry& g) {
   const double n = g.num_balls;
   switch (family) {
-    case Family::kBpfo: return 1 - 2 * order / n;
-    case Family::kBpfi: return 2 * order / n - 1;
+    case Family::kBpfo:
+      return 1 - 2 * order / n;
+    case Family::kBpfi:
+      return 2 * order / n - 1;
     case Family::kBsf2x: {
       // bsf_2x = (D/d)(1 − r²).
       const double q = 1 - order * g.ball_diameter_m / g.pitch_diameter_m;
       return q > 0 ? std::sqrt(q) : 0.0;
     }
-    case Family::kNone: break;
+    case Family::kNone:
+      break;
   }
   return std::numeric_limits<double>::quiet_NaN();
 }
@@ -40,23 +43,32 @@ double RatioForOrder(Family family, double order, const ingest::BearingGeometry&
 
 const char* EffectName(EffectKind k) {
   switch (k) {
-    case EffectKind::kSpeedError: return "speed_error";
-    case EffectKind::kSlip: return "slip";
-    case EffectKind::kContactAngle: return "contact_angle";
-    case EffectKind::kLoadModulation: return "load_modulation";
-    case EffectKind::kUnbalance: return "unbalance";
-    case EffectKind::kMisalignment: return "misalignment";
-    case EffectKind::kResonance: return "resonance";
-    case EffectKind::kLineFrequency: return "line_frequency";
-    case EffectKind::kSpeedFluctuation: return "speed_fluctuation";
+    case EffectKind::kSpeedError:
+      return "speed_error";
+    case EffectKind::kSlip:
+      return "slip";
+    case EffectKind::kContactAngle:
+      return "contact_angle";
+    case EffectKind::kLoadModulation:
+      return "load_modulation";
+    case EffectKind::kUnbalance:
+      return "unbalance";
+    case EffectKind::kMisalignment:
+      return "misalignment";
+    case EffectKind::kResonance:
+      return "resonance";
+    case EffectKind::kLineFrequency:
+      return "line_frequency";
+    case EffectKind::kSpeedFluctuation:
+      return "speed_fluctuation";
   }
   return "?";
 }
 
 std::vector<EffectKind> AllEffects() {
-  return {EffectKind::kSpeedError,   EffectKind::kSlip,          EffectKind::kContactAngle,
-          EffectKind::kLoadModulation, EffectKind::kUnbalance,   EffectKind::kMisalignment,
-          EffectKind::kResonance,    EffectKind::kLineFrequency, EffectKind::kSpeedFluctuation};
+  return {EffectKind::kSpeedError,     EffectKind::kSlip,          EffectKind::kContactAngle,
+          EffectKind::kLoadModulation, EffectKind::kUnbalance,     EffectKind::kMisalignment,
+          EffectKind::kResonance,      EffectKind::kLineFrequency, EffectKind::kSpeedFluctuation};
 }
 
 EffectKind ParseEffect(const std::string& name) {
@@ -80,14 +92,16 @@ EffectSpec GetEffectSpec(EffectKind kind, double fs_hz) {
       s.search_half_width = 0.003;
       break;
     case EffectKind::kSlip:
-      s.signature = "fault harmonics smeared: their floor rises and the higher harmonics fade; "
-                    "shaft lines stay put";
+      s.signature =
+          "fault harmonics smeared: their floor rises and the higher harmonics fade; "
+          "shaft lines stay put";
       s.explains = {TermGroup::kFaultLevel, TermGroup::kFaultFloor};
       s.params = {{"slip_std_fraction", "1", 0.0, 0.05}};
       break;
     case EffectKind::kContactAngle:
-      s.signature = "outer- and inner-race lines move in opposite directions (BPFO + BPFI = n·f_r "
-                    "stays); shaft lines stay put";
+      s.signature =
+          "outer- and inner-race lines move in opposite directions (BPFO + BPFI = n·f_r "
+          "stays); shaft lines stay put";
       // Shift >= 0: for the zero-angle catalog bearings cos is even, so −φ and +φ are the same
       // twin and a symmetric range would make every interval hold 0.
       s.explains = {TermGroup::kFaultFrequency};
@@ -145,7 +159,8 @@ void SearchBracket(const EffectSpec& spec, double x0, double now, double* lo, do
   *lo = spec.params[0].lower;
   *hi = spec.params[0].upper;
   switch (spec.search) {
-    case SearchRange::kWhole: break;
+    case SearchRange::kWhole:
+      break;
     case SearchRange::kAroundEstimate:
       *lo = std::max(*lo, x0 - spec.search_half_width);
       *hi = std::min(*hi, x0 + spec.search_half_width);
@@ -179,13 +194,27 @@ void ApplyEffect(EffectKind kind, const std::vector<double>& v, twin::TwinParame
   BT_DEMAND(v.size() == spec.params.size());
   auto& e = p->effects;
   switch (kind) {
-    case EffectKind::kSpeedError: p->operating.shaft_speed_hz *= v[0]; break;
-    case EffectKind::kSlip: e.slip_std_fraction = v[0]; break;
-    case EffectKind::kContactAngle: e.contact_angle_shift_rad = v[0]; break;
-    case EffectKind::kLoadModulation: e.load_modulation_index = v[0]; break;
-    case EffectKind::kUnbalance: e.unbalance_kg_m = v[0]; break;
-    case EffectKind::kMisalignment: e.misalignment_force_n = v[0]; break;
-    case EffectKind::kResonance: p->structure.resonator_frequency_hz = v[0]; break;
+    case EffectKind::kSpeedError:
+      p->operating.shaft_speed_hz *= v[0];
+      break;
+    case EffectKind::kSlip:
+      e.slip_std_fraction = v[0];
+      break;
+    case EffectKind::kContactAngle:
+      e.contact_angle_shift_rad = v[0];
+      break;
+    case EffectKind::kLoadModulation:
+      e.load_modulation_index = v[0];
+      break;
+    case EffectKind::kUnbalance:
+      e.unbalance_kg_m = v[0];
+      break;
+    case EffectKind::kMisalignment:
+      e.misalignment_force_n = v[0];
+      break;
+    case EffectKind::kResonance:
+      p->structure.resonator_frequency_hz = v[0];
+      break;
     case EffectKind::kLineFrequency:
       e.line_frequency_hz = v[0];
       e.line_harmonic_amplitudes_g = {v[1], v[2], v[3]};
@@ -200,16 +229,24 @@ void ApplyEffect(EffectKind kind, const std::vector<double>& v, twin::TwinParame
 std::vector<double> CurrentValues(EffectKind kind, const twin::TwinParameters& p) {
   const auto& e = p.effects;
   switch (kind) {
-    case EffectKind::kSpeedError: return {1.0};
-    case EffectKind::kSlip: return {e.slip_std_fraction};
-    case EffectKind::kContactAngle: return {e.contact_angle_shift_rad};
-    case EffectKind::kLoadModulation: return {e.load_modulation_index};
-    case EffectKind::kUnbalance: return {e.unbalance_kg_m};
-    case EffectKind::kMisalignment: return {e.misalignment_force_n};
-    case EffectKind::kResonance: return {p.structure.resonator_frequency_hz};
+    case EffectKind::kSpeedError:
+      return {1.0};
+    case EffectKind::kSlip:
+      return {e.slip_std_fraction};
+    case EffectKind::kContactAngle:
+      return {e.contact_angle_shift_rad};
+    case EffectKind::kLoadModulation:
+      return {e.load_modulation_index};
+    case EffectKind::kUnbalance:
+      return {e.unbalance_kg_m};
+    case EffectKind::kMisalignment:
+      return {e.misalignment_force_n};
+    case EffectKind::kResonance:
+      return {p.structure.resonator_frequency_hz};
     case EffectKind::kLineFrequency: {
       std::vector<double> v = {e.line_frequency_hz, 0, 0, 0};
-      for (std::size_t i = 0; i < std::min<std::size_t>(3, e.line_harmonic_amplitudes_g.size()); ++i)
+      for (std::size_t i = 0; i < std::min<std::size_t>(3, e.line_harmonic_amplitudes_g.size());
+           ++i)
         v[i + 1] = e.line_harmonic_amplitudes_g[i];
       return v;
     }
@@ -222,15 +259,22 @@ std::vector<double> CurrentValues(EffectKind kind, const twin::TwinParameters& p
 bool EffectApplicable(EffectKind kind, const Signature& m) {
   const bool fault = m.context.family != Family::kNone && AnyDetected(m.fault);
   switch (kind) {
-    case EffectKind::kSpeedError: return fault || AnyDetected(m.shaft);
+    case EffectKind::kSpeedError:
+      return fault || AnyDetected(m.shaft);
     case EffectKind::kSlip:
     case EffectKind::kContactAngle:
-    case EffectKind::kLoadModulation: return fault;
-    case EffectKind::kUnbalance: return !m.shaft.empty() && m.shaft[0].detected;
-    case EffectKind::kMisalignment: return m.shaft.size() > 1 && m.shaft[1].detected;
-    case EffectKind::kResonance: return true;
-    case EffectKind::kLineFrequency: return AnyDetected(m.line);
-    case EffectKind::kSpeedFluctuation: return fault || AnyDetected(m.shaft);
+    case EffectKind::kLoadModulation:
+      return fault;
+    case EffectKind::kUnbalance:
+      return !m.shaft.empty() && m.shaft[0].detected;
+    case EffectKind::kMisalignment:
+      return m.shaft.size() > 1 && m.shaft[1].detected;
+    case EffectKind::kResonance:
+      return true;
+    case EffectKind::kLineFrequency:
+      return AnyDetected(m.line);
+    case EffectKind::kSpeedFluctuation:
+      return fault || AnyDetected(m.shaft);
   }
   return false;
 }
@@ -239,10 +283,22 @@ void TwinFamilyLines(const twin::TwinParameters& p, Family family, double* f0, d
   const twin::FaultOrders o = twin::TwinFaultOrders(p);
   const double fr = p.operating.shaft_speed_hz;
   switch (family) {
-    case Family::kBpfo: *f0 = o.bpfo * fr; *spacing = fr; break;
-    case Family::kBpfi: *f0 = o.bpfi * fr; *spacing = fr; break;
-    case Family::kBsf2x: *f0 = 2 * o.bsf_spin * fr; *spacing = o.ftf * fr; break;
-    case Family::kNone: *f0 = 0; *spacing = 0; break;
+    case Family::kBpfo:
+      *f0 = o.bpfo * fr;
+      *spacing = fr;
+      break;
+    case Family::kBpfi:
+      *f0 = o.bpfi * fr;
+      *spacing = fr;
+      break;
+    case Family::kBsf2x:
+      *f0 = 2 * o.bsf_spin * fr;
+      *spacing = o.ftf * fr;
+      break;
+    case Family::kNone:
+      *f0 = 0;
+      *spacing = 0;
+      break;
   }
 }
 
@@ -316,11 +372,16 @@ std::vector<double> InitialEstimate(EffectKind kind, const Signature& m, const S
       for (std::size_t i = 0; i < v.size(); ++i) v[i] = clamp(i, v[i]);
       return v;
     }
-    case EffectKind::kSlip: return {0.01};
-    case EffectKind::kLoadModulation: return {0.2};
-    case EffectKind::kUnbalance: return {1e-3};
-    case EffectKind::kMisalignment: return {50.0};
-    case EffectKind::kSpeedFluctuation: return {0.003, 1.0};
+    case EffectKind::kSlip:
+      return {0.01};
+    case EffectKind::kLoadModulation:
+      return {0.2};
+    case EffectKind::kUnbalance:
+      return {1e-3};
+    case EffectKind::kMisalignment:
+      return {50.0};
+    case EffectKind::kSpeedFluctuation:
+      return {0.003, 1.0};
   }
   return {};
 }

@@ -32,8 +32,8 @@ EffectKind ParseEffect(const std::string& name);
 std::vector<EffectKind> AllEffects();
 
 struct ParameterSpec {
-  std::string name;   ///< e.g. "speed_ratio".
-  std::string unit;   ///< "1", "kg*m", "N", "Hz", "rad", "g".
+  std::string name;  ///< e.g. "speed_ratio".
+  std::string unit;  ///< "1", "kg*m", "N", "Hz", "rad", "g".
   double lower = 0.0;
   double upper = 0.0;
   /// False for a parameter that only shapes the effect (the line frequency, the fluctuation

@@ -37,8 +37,8 @@ MeasuredInput FromDataset(const UpdateJob& job, const std::string& dataset, cons
   in.channel = ro.channel;
   in.fault = spec.fault;
   in.label = dataset + "/" + id;
-  prov->inputs.push_back({std::filesystem::relative(spec.file, *root).string(),
-                          Sha256File(spec.file)});
+  prov->inputs.push_back(
+      {std::filesystem::relative(spec.file, *root).string(), Sha256File(spec.file)});
   return in;
 }
 
@@ -118,8 +118,9 @@ MeasuredInput FromFile(const UpdateJob& job, const std::string& file, int holdou
     load_from = "--load";
   }
   if (!(cond.shaft_speed_hz > 0)) {
-    throw ConfigError(held_out ? file + " carries no shaft speed and is not a catalog record; give "
-                                        "--holdout-rpm R (one per --holdout file)"
+    throw ConfigError(held_out ? file +
+                                     " carries no shaft speed and is not a catalog record; give "
+                                     "--holdout-rpm R (one per --holdout file)"
                                : file + " carries no shaft speed; give --rpm");
   }
   if (!(cond.radial_load_n > 0)) load_from = "twin default";
@@ -136,13 +137,14 @@ MeasuredInput FromFile(const UpdateJob& job, const std::string& file, int holdou
 }  // namespace
 
 void UpdateJob::Validate() const {
-  if (file.empty() && dataset.empty()) throw ConfigError("give --file FILE or --dataset DATASET ID");
+  if (file.empty() && dataset.empty())
+    throw ConfigError("give --file FILE or --dataset DATASET ID");
   if (!file.empty() && !dataset.empty())
     throw ConfigError("UpdateJob: give either a file or a catalog record, not both");
   if (!holdout_rpm.empty() && holdout_rpm.size() != holdout_files.size()) {
-    throw ConfigError("--holdout-rpm takes one speed per --holdout file: " +
-                      std::to_string(holdout_rpm.size()) + " speeds for " +
-                      std::to_string(holdout_files.size()) + " files");
+    throw ConfigError(
+        "--holdout-rpm takes one speed per --holdout file: " + std::to_string(holdout_rpm.size()) +
+        " speeds for " + std::to_string(holdout_files.size()) + " files");
   }
   options.Validate();
 }
@@ -185,9 +187,8 @@ nlohmann::json RunUpdateJob(const UpdateJob& job) {
   const Progress progress(job.quiet);
   const UpdateProblem problem = ResolveUpdateProblem(job, &prov);
   progress.Report("update: " + problem.holdout_description);
-  UpdateStage stage =
-      RunUpdateStage(problem, job.options, prov, job.json_out, job.report_dir, "", progress,
-                     job.print_table);
+  UpdateStage stage = RunUpdateStage(problem, job.options, prov, job.json_out, job.report_dir, "",
+                                     progress, job.print_table);
   stage.write();
   return ToJson(stage.result, prov);
 }

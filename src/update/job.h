@@ -19,30 +19,30 @@ namespace bt::update {
 
 struct UpdateJob {
   // The fit record: either a catalog record...
-  std::string dataset;                 ///< e.g. "cwru"; "" with `file`.
-  std::string record_id;               ///< e.g. "130".
+  std::string dataset;    ///< e.g. "cwru"; "" with `file`.
+  std::string record_id;  ///< e.g. "130".
   // ...or a file with its declared condition.
   std::string file;
-  std::string format;                  ///< "" = guessed from the file.
-  std::string bearing;                 ///< Catalog bearing id; "" = the file's own.
-  double rpm = 0;                      ///< Declared speed of `file` [rpm]; 0 = the file's own.
-  double load_n = 0;                   ///< Declared radial load of `file`; 0 = the file's own.
-  std::string fault = "unknown";       ///< outer|inner|ball|none; unknown = the record's label.
-  std::string channel;                 ///< "" = the catalog's channel or the file's first.
+  std::string format;             ///< "" = guessed from the file.
+  std::string bearing;            ///< Catalog bearing id; "" = the file's own.
+  double rpm = 0;                 ///< Declared speed of `file` [rpm]; 0 = the file's own.
+  double load_n = 0;              ///< Declared radial load of `file`; 0 = the file's own.
+  std::string fault = "unknown";  ///< outer|inner|ball|none; unknown = the record's label.
+  std::string channel;            ///< "" = the catalog's channel or the file's first.
   // Held-out records: files (same format and bearing) and catalog records. Each held-out file
   // runs at its own speed and load (docs/update.md §4): the file's own (CWRU X###RPM), else the
   // catalog's when the file is a known record, else holdout_rpm (one per file, 0 = none).
   std::vector<std::string> holdout_files;
   std::vector<double> holdout_rpm;
   std::vector<std::pair<std::string, std::string>> holdout_records;  ///< (dataset, id).
-  double resonator_hz = 0;             ///< Declared resonator frequency; 0 = the twin's.
+  double resonator_hz = 0;  ///< Declared resonator frequency; 0 = the twin's.
   std::optional<std::filesystem::path> data_root;
   // Outputs.
-  std::filesystem::path json_out;      ///< "" = no JSON.
-  std::filesystem::path report_dir;    ///< "" = no report.
+  std::filesystem::path json_out;    ///< "" = no JSON.
+  std::filesystem::path report_dir;  ///< "" = no report.
   bool quiet = false;
-  bool print_table = true;             ///< The Markdown table on stdout (off in fleet runs).
-  std::string command_line;            ///< Recorded in the provenance.
+  bool print_table = true;   ///< The Markdown table on stdout (off in fleet runs).
+  std::string command_line;  ///< Recorded in the provenance.
   UpdateOptions options;
   /// ConfigError when neither or both of dataset and file are given, when holdout_rpm is
   /// given but not one per held-out file, or for bad options.

@@ -71,14 +71,15 @@ nlohmann::json ToJson(const UpdateResult& r, const Provenance& p) {
     }
     nlohmann::json confused = nlohmann::json::array();
     for (EffectKind e : s.confused_with) confused.push_back(EffectName(e));
-    steps.push_back({{"effect", EffectName(s.effect)},
-                     {"accepted", s.accepted},
-                     {"params", params},
-                     {"error_before", {{"fit", ToJson(s.fit_before)}, {"holdout", ToJson(s.holdout_before)}}},
-                     {"error_after", {{"fit", ToJson(s.fit_after)}, {"holdout", ToJson(s.holdout_after)}}},
-                     {"ranking", ranking},
-                     {"not_identifiable_with", confused},
-                     {"note", s.note}});
+    steps.push_back(
+        {{"effect", EffectName(s.effect)},
+         {"accepted", s.accepted},
+         {"params", params},
+         {"error_before", {{"fit", ToJson(s.fit_before)}, {"holdout", ToJson(s.holdout_before)}}},
+         {"error_after", {{"fit", ToJson(s.fit_after)}, {"holdout", ToJson(s.holdout_after)}}},
+         {"ranking", ranking},
+         {"not_identifiable_with", confused},
+         {"note", s.note}});
   }
   nlohmann::json cases = nlohmann::json::array();
   for (const CaseError& c : r.cases) {
@@ -131,9 +132,9 @@ std::string MarkdownTable(const UpdateResult& r) {
     os << "| " << i++ << " | " << EffectName(s.effect) << " | " << (s.accepted ? "yes" : "no")
        << " | " << params << " | " << F(s.fit_before.fault_frequency_error_pct) << " → "
        << F(s.fit_after.fault_frequency_error_pct) << " | " << F(s.fit_before.combined) << " → "
-       << F(s.fit_after.combined) << " | " << F(s.holdout_before.fault_frequency_error_pct)
-       << " → " << F(s.holdout_after.fault_frequency_error_pct) << " | "
-       << F(s.holdout_before.combined) << " → " << F(s.holdout_after.combined) << " |\n";
+       << F(s.fit_after.combined) << " | " << F(s.holdout_before.fault_frequency_error_pct) << " → "
+       << F(s.holdout_after.fault_frequency_error_pct) << " | " << F(s.holdout_before.combined)
+       << " → " << F(s.holdout_after.combined) << " |\n";
   }
   os << "\n| record | role | condition | measured line Hz | twin before Hz | twin after Hz | "
         "error before % | error after % |\n|---|---|---|---|---|---|---|---|\n";
@@ -141,8 +142,8 @@ std::string MarkdownTable(const UpdateResult& r) {
     os << "| " << c.label << " | " << (c.held_out ? "held out" : "fit") << " | "
        << F(60.0 * c.shaft_speed_hz, "%.1f") << " rpm, " << F(c.radial_load_n, "%.0f") << " N ("
        << c.condition_source << ") | " << F(c.measured_fault_hz) << " | " << F(c.twin_before_hz)
-       << " | " << F(c.twin_after_hz)
-       << " | " << F(c.error_before_pct) << " | " << F(c.error_after_pct) << " |\n";
+       << " | " << F(c.twin_after_hz) << " | " << F(c.error_before_pct) << " | "
+       << F(c.error_after_pct) << " |\n";
   }
   os << "\nHeld-out data: " << (r.holdout_description.empty() ? "none" : r.holdout_description)
      << "\n\n**Verdict: " << r.verdict.message << "**\n";

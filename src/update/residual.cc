@@ -63,35 +63,53 @@ double Pct(double t, double m) { return m != 0 ? 100.0 * (t - m) / m : kNaN; }
 
 const char* FamilyName(Family f) {
   switch (f) {
-    case Family::kNone: return "none";
-    case Family::kBpfo: return "bpfo";
-    case Family::kBpfi: return "bpfi";
-    case Family::kBsf2x: return "bsf_2x";
+    case Family::kNone:
+      return "none";
+    case Family::kBpfo:
+      return "bpfo";
+    case Family::kBpfi:
+      return "bpfi";
+    case Family::kBsf2x:
+      return "bsf_2x";
   }
   return "none";
 }
 
 Family FamilyForFault(ingest::FaultType fault) {
   switch (fault) {
-    case ingest::FaultType::kOuterRace: return Family::kBpfo;
-    case ingest::FaultType::kInnerRace: return Family::kBpfi;
-    case ingest::FaultType::kBall: return Family::kBsf2x;
-    default: return Family::kNone;
+    case ingest::FaultType::kOuterRace:
+      return Family::kBpfo;
+    case ingest::FaultType::kInnerRace:
+      return Family::kBpfi;
+    case ingest::FaultType::kBall:
+      return Family::kBsf2x;
+    default:
+      return Family::kNone;
   }
 }
 
 const char* TermGroupName(TermGroup g) {
   switch (g) {
-    case TermGroup::kFaultFrequency: return "fault_frequency";
-    case TermGroup::kFaultLevel: return "fault_level";
-    case TermGroup::kFaultFloor: return "fault_floor";
-    case TermGroup::kSideband: return "sideband";
-    case TermGroup::kShaftFrequency: return "shaft_frequency";
-    case TermGroup::kShaftLevel: return "shaft_level";
-    case TermGroup::kElectricalLine: return "electrical_line";
-    case TermGroup::kBandEnergy: return "band_energy";
-    case TermGroup::kResonance: return "resonance";
-    case TermGroup::kTimeStats: return "time_stats";
+    case TermGroup::kFaultFrequency:
+      return "fault_frequency";
+    case TermGroup::kFaultLevel:
+      return "fault_level";
+    case TermGroup::kFaultFloor:
+      return "fault_floor";
+    case TermGroup::kSideband:
+      return "sideband";
+    case TermGroup::kShaftFrequency:
+      return "shaft_frequency";
+    case TermGroup::kShaftLevel:
+      return "shaft_level";
+    case TermGroup::kElectricalLine:
+      return "electrical_line";
+    case TermGroup::kBandEnergy:
+      return "band_energy";
+    case TermGroup::kResonance:
+      return "resonance";
+    case TermGroup::kTimeStats:
+      return "time_stats";
   }
   return "?";
 }
@@ -247,8 +265,8 @@ Signature ComputeSignature(const std::vector<double>& x, double fs_hz,
       const double sp = context.sideband_spacing_hz;
       // Sidebands: a window of ±hw·spacing (at least 1.5 bins) around k·f ∓ spacing, moved by
       // the line's own offset from k·f so that they follow the measured line.
-      const double off = std::isfinite(s.fault.back().frequency_hz)
-                             ? s.fault.back().frequency_hz - f : 0.0;
+      const double off =
+          std::isfinite(s.fault.back().frequency_hz) ? s.fault.back().frequency_hz - f : 0.0;
       const double sw = std::max(0.05 * sp, 1.5 * ses.resolution_hz);
       s.lower_sideband.push_back(Measure(ses, f - sp + off, sw, options.min_snr));
       s.upper_sideband.push_back(Measure(ses, f + sp + off, sw, options.min_snr));
@@ -335,8 +353,8 @@ Residual ComputeResidual(const Signature& m, const Signature& t, const ResidualO
     add(TermGroup::kElectricalLine, name.str(),
         SafeLog(t.line[k].level() / rt) - SafeLog(m.line[k].level() / rm));
   }
-  for (std::size_t b = 0; b < std::min(m.band_energy_fraction.size(), t.band_energy_fraction.size());
-       ++b) {
+  for (std::size_t b = 0;
+       b < std::min(m.band_energy_fraction.size(), t.band_energy_fraction.size()); ++b) {
     const double em = std::max(m.band_energy_fraction[b], 1e-6);
     const double et = std::max(t.band_energy_fraction[b], 1e-6);
     add(TermGroup::kBandEnergy, "band_" + std::to_string(b), std::log(et / em));
@@ -345,7 +363,8 @@ Residual ComputeResidual(const Signature& m, const Signature& t, const ResidualO
       (t.spectral_centroid_hz - m.spectral_centroid_hz) /
           (o.resonance_scale * std::max(m.spectral_centroid_hz, 1.0)));
   add(TermGroup::kTimeStats, "kurtosis", SafeLog(t.stats.kurtosis) - SafeLog(m.stats.kurtosis));
-  add(TermGroup::kTimeStats, "crest", SafeLog(t.stats.crest_factor) - SafeLog(m.stats.crest_factor));
+  add(TermGroup::kTimeStats, "crest",
+      SafeLog(t.stats.crest_factor) - SafeLog(m.stats.crest_factor));
 
   r.fault_frequency_error_pct = kNaN;
   r.twin_fault_hz = kNaN;
@@ -395,8 +414,9 @@ Residual AverageResiduals(const std::vector<Residual>& replicates) {
   }
   r.twin_fault_hz = found > 0 ? f / found : kNaN;
   r.fault_frequency_error_pct =
-      measured_detected ? 100.0 * std::abs(r.twin_fault_hz - r.measured_fault_hz) / r.measured_fault_hz
-                        : kNaN;
+      measured_detected
+          ? 100.0 * std::abs(r.twin_fault_hz - r.measured_fault_hz) / r.measured_fault_hz
+          : kNaN;
   auto mean = [&](double Residual::*field) {
     double s = 0;
     for (const Residual& x : replicates) s += x.*field;

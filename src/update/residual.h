@@ -25,27 +25,27 @@ const char* FamilyName(Family f);
 Family FamilyForFault(ingest::FaultType fault);
 
 struct SignatureOptions {
-  int num_fault_harmonics = 5;         ///< Envelope harmonics 1..K of the fault fundamental.
-  int num_shaft_orders = 4;            ///< Raw-spectrum shaft orders 1..K.
+  int num_fault_harmonics = 5;  ///< Envelope harmonics 1..K of the fault fundamental.
+  int num_shaft_orders = 4;     ///< Raw-spectrum shaft orders 1..K.
   /// Search half-width around an expected line, as a fraction of its frequency.
   double relative_half_width = 0.02;
-  double min_snr = 4.0;                ///< A line is "detected" at bin/median-floor >= this.
+  double min_snr = 4.0;  ///< A line is "detected" at bin/median-floor >= this.
   /// Electrical line candidates: harmonics 1..3 of 50 and of 60 Hz below 0.45·fs. A candidate
   /// within `line_guard_hz` of a shaft order or fault harmonic is left out (it would measure
   /// the mechanical line, e.g. 60 Hz beside 2×29.95 Hz on CWRU).
   int num_line_harmonics = 3;
   double line_guard_hz = 2.0;
-  int num_energy_bands = 12;           ///< Equal-width bands over [0, fs/2].
+  int num_energy_bands = 12;  ///< Equal-width bands over [0, fs/2].
   void Validate() const;
 };
 
 /// Where the lines of one recording are expected. For a measured record: the declared speed
 /// and the kinematic fundamental at it; for the twin: its own speed and effective geometry.
 struct SignatureContext {
-  double shaft_speed_hz = 0.0;         ///< Centre of the shaft-order search.
+  double shaft_speed_hz = 0.0;  ///< Centre of the shaft-order search.
   Family family = Family::kNone;
-  double fault_fundamental_hz = 0.0;   ///< Centre of the envelope search (ignored for kNone).
-  double sideband_spacing_hz = 0.0;    ///< f_r for BPFO/BPFI, FTF for 2×BSF.
+  double fault_fundamental_hz = 0.0;  ///< Centre of the envelope search (ignored for kNone).
+  double sideband_spacing_hz = 0.0;   ///< f_r for BPFO/BPFI, FTF for 2×BSF.
   /// The demodulation band. Measured and twin use the same band (the measured record's),
   /// so that the envelope terms compare like with like.
   double band_low_hz = 0.0;
@@ -71,11 +71,11 @@ struct Signature {
   double duration_s = 0.0;
   SignatureContext context;
   signal::TimeStats stats;
-  std::vector<Line> shaft;        ///< Orders 1..K in the raw spectrum.
-  std::vector<Line> line;         ///< context.line_candidates_hz in the raw spectrum.
-  std::vector<Line> fault;        ///< Harmonics 1..K of the fundamental in the SES.
+  std::vector<Line> shaft;  ///< Orders 1..K in the raw spectrum.
+  std::vector<Line> line;   ///< context.line_candidates_hz in the raw spectrum.
+  std::vector<Line> fault;  ///< Harmonics 1..K of the fundamental in the SES.
   std::vector<Line> lower_sideband, upper_sideband;  ///< k·f ∓ spacing in the SES.
-  double band_power = 0.0;        ///< Mean power of the signal in the demodulation band.
+  double band_power = 0.0;                   ///< Mean power of the signal in the demodulation band.
   std::vector<double> band_energy_fraction;  ///< Share of the power in each equal band.
   double spectral_centroid_hz = 0.0;         ///< Power-weighted mean frequency of the raw spectrum.
   double resonance_peak_hz = 0.0;  ///< Max of the 1/3-octave-smoothed spectrum in [500, 0.45 fs].
@@ -121,8 +121,8 @@ struct ResidualOptions {
   /// clean line weighs more than a weak one, and a perfect model leaves terms of order 1.
   double frequency_scale = 1e-4;
   double frequency_bins = 1.0;
-  double resonance_scale = 0.05;   ///< A 5% centroid error counts 1.
-  double term_cap = 10.0;          ///< Each term is clipped to ±cap (one outlier cannot dominate).
+  double resonance_scale = 0.05;  ///< A 5% centroid error counts 1.
+  double term_cap = 10.0;         ///< Each term is clipped to ±cap (one outlier cannot dominate).
   /// A line the measured record shows but the twin does not: its frequency term is this.
   double missing_line_term = 3.0;
   void Validate() const;
@@ -130,7 +130,7 @@ struct ResidualOptions {
 
 struct Term {
   TermGroup group = TermGroup::kFaultFrequency;
-  std::string name;   ///< e.g. "bpfo_2_freq", "shaft_1_level", "band_3".
+  std::string name;  ///< e.g. "bpfo_2_freq", "shaft_1_level", "band_3".
   double value = 0.0;
 };
 

@@ -26,10 +26,10 @@ constexpr double kChi2_95 = 3.841458820694124;
 
 // Student-t 0.975 quantile for n - 1 degrees of freedom (n >= 2); 1.96 beyond the table.
 double StudentT975(int n) {
-  static const double kT[] = {12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262,
-                              2.228,  2.201, 2.179, 2.160, 2.145, 2.131, 2.120, 2.110, 2.101,
-                              2.093,  2.086, 2.080, 2.074, 2.069, 2.064, 2.060, 2.056, 2.052,
-                              2.048,  2.045, 2.042};
+  static const double kT[] = {12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306,
+                              2.262,  2.228, 2.201, 2.179, 2.160, 2.145, 2.131, 2.120,
+                              2.110,  2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064,
+                              2.060,  2.056, 2.052, 2.048, 2.045, 2.042};
   const int dof = n - 1;
   if (dof < 1) return kNaN;
   return dof <= 30 ? kT[dof - 1] : 1.96 + 2.4 / dof;
@@ -38,8 +38,7 @@ double StudentT975(int n) {
 // The state the steps of the loop share: the prepared cases, the model so far and its
 // residuals on fit and held-out data.
 struct Loop {
-  Loop(const UpdateProblem& p, const UpdateOptions& o, const Progress& pr,
-       std::atomic<long>* sims)
+  Loop(const UpdateProblem& p, const UpdateOptions& o, const Progress& pr, std::atomic<long>* sims)
       : problem(p), o(o), progress(pr), ev(o, sims) {}
   const UpdateProblem& problem;
   const UpdateOptions& o;
@@ -153,8 +152,9 @@ std::vector<Candidate> RankCandidates(const Loop& L) {
     c.hi[0] = hi;
     double best = 0;
     const std::vector<double> v =
-        spec.closed_form ? x0 : internal::SearchBox(rss_at, c.lo, c.hi, x0, o.ranking_evaluations,
-                                                    &best);
+        spec.closed_form
+            ? x0
+            : internal::SearchBox(rss_at, c.lo, c.hi, x0, o.ranking_evaluations, &best);
     if (spec.closed_form) best = rss_at(v);
     c.score.values = v;
     c.residual = L.ev.Eval(L.fit, L.model.With(kind, v), o.seed, o.ranking_replicates);
@@ -242,9 +242,8 @@ std::vector<ParamEstimate> Intervals(const Loop& L, const Candidate& best,
     auto delta = [&](double x) {
       std::vector<double> w = v;
       w[i] = x;
-      return L.n_terms *
-             std::log(std::max(L.Rss(best.score.effect, w, L.o.seed, 0), 1e-12) /
-                      std::max(rss_min, 1e-12));
+      return L.n_terms * std::log(std::max(L.Rss(best.score.effect, w, L.o.seed, 0), 1e-12) /
+                                  std::max(rss_min, 1e-12));
     };
     for (int side = 0; side < 2; ++side) {
       const double bound = side == 0 ? ps.lower : ps.upper;
@@ -255,8 +254,10 @@ std::vector<ParamEstimate> Intervals(const Loop& L, const Candidate& best,
       } else {
         // First a point near the optimum, so that narrow intervals are found in few steps.
         const double near = v[i] + 0.02 * (bound - v[i]);
-        if (delta(near) > kChi2_95) outside = near;
-        else inside = near;
+        if (delta(near) > kChi2_95)
+          outside = near;
+        else
+          inside = near;
         for (int it = 0; it < L.o.profile_evaluations; ++it) {
           const double mid = 0.5 * (inside + outside);
           (delta(mid) <= kChi2_95 ? inside : outside) = mid;
@@ -348,9 +349,9 @@ Judgement Judge(const Loop& L, const EffectSpec& spec, const Step& st, const Mod
        << (hold_gain >= 0 ? "-" : "+") << 100 * std::abs(hold_gain) << "%)";
   if (!j.accepted()) {
     note << "; rejected: "
-         << (!j.aic_ok ? "fit AIC does not drop by " + std::to_string(o.min_aic_drop)
+         << (!j.aic_ok        ? "fit AIC does not drop by " + std::to_string(o.min_aic_drop)
              : !j.significant ? std::string("the 95% interval holds the effect-free value")
-             : !j.hold_ok ? "held-out residual falls by less than " +
+             : !j.hold_ok     ? "held-out residual falls by less than " +
                                 std::to_string(100 * o.min_holdout_improvement) + "%"
              : !j.signature_ok
                  ? "only " + std::to_string(100 * j.signature_share) +
@@ -631,10 +632,18 @@ twin::TwinParameters DeclaredTwin(const ingest::Recording& rec, ingest::FaultTyp
   p.operating.shaft_speed_hz = rec.condition.shaft_speed_hz;
   if (rec.condition.radial_load_n > 0) p.operating.radial_load_n = rec.condition.radial_load_n;
   switch (fault) {
-    case ingest::FaultType::kOuterRace: p.defect.location = twin::DefectLocation::kOuterRace; break;
-    case ingest::FaultType::kInnerRace: p.defect.location = twin::DefectLocation::kInnerRace; break;
-    case ingest::FaultType::kBall: p.defect.location = twin::DefectLocation::kBall; break;
-    default: p.defect.location = twin::DefectLocation::kNone; break;
+    case ingest::FaultType::kOuterRace:
+      p.defect.location = twin::DefectLocation::kOuterRace;
+      break;
+    case ingest::FaultType::kInnerRace:
+      p.defect.location = twin::DefectLocation::kInnerRace;
+      break;
+    case ingest::FaultType::kBall:
+      p.defect.location = twin::DefectLocation::kBall;
+      break;
+    default:
+      p.defect.location = twin::DefectLocation::kNone;
+      break;
   }
   if (resonator_frequency_hz > 0) p.structure.resonator_frequency_hz = resonator_frequency_hz;
   p.Validate();
@@ -669,26 +678,26 @@ UpdateProblem MakeProblem(const std::vector<MeasuredInput>& fit,
                         " samples; at least 2048 are needed to hold out its second half");
       p.fit.push_back(MakeCase(in.recording, in.channel, in.fault, in.label + " (first half)", 0,
                                n / 2, resonator_frequency_hz));
-      p.holdout.push_back(MakeCase(in.recording, in.channel, in.fault,
-                                   in.label + " (second half)", n / 2, n,
-                                   resonator_frequency_hz));
+      p.holdout.push_back(MakeCase(in.recording, in.channel, in.fault, in.label + " (second half)",
+                                   n / 2, n, resonator_frequency_hz));
       p.holdout.back().condition_source = in.condition_source;
     } else {
-      p.fit.push_back(MakeCase(in.recording, in.channel, in.fault, in.label, 0, 0,
-                               resonator_frequency_hz));
+      p.fit.push_back(
+          MakeCase(in.recording, in.channel, in.fault, in.label, 0, 0, resonator_frequency_hz));
     }
     p.fit.back().condition_source = in.condition_source;
   }
   for (const MeasuredInput& in : holdout) {
-    p.holdout.push_back(MakeCase(in.recording, in.channel, in.fault, in.label, 0, 0,
-                                 resonator_frequency_hz));
+    p.holdout.push_back(
+        MakeCase(in.recording, in.channel, in.fault, in.label, 0, 0, resonator_frequency_hz));
     p.holdout.back().condition_source = in.condition_source;
   }
   std::string names;
   for (const Case& c : p.holdout) names += (names.empty() ? "" : ", ") + c.label;
   p.holdout_description = holdout.empty()
                               ? "no held-out record given: the second half of each fitted record "
-                                "is held out (" + names + ")"
+                                "is held out (" +
+                                    names + ")"
                               : "held-out records: " + names;
   return p;
 }
@@ -704,10 +713,14 @@ twin::TwinParameters ApplyEffects(const twin::TwinParameters& declared,
 
 const char* VerdictName(VerdictKind kind) {
   switch (kind) {
-    case VerdictKind::kImproved: return "improved";
-    case VerdictKind::kNoImprovement: return "no improvement";
-    case VerdictKind::kNotIdentifiable: return "not identifiable";
-    case VerdictKind::kUnexplainedResidual: return "unexplained residual";
+    case VerdictKind::kImproved:
+      return "improved";
+    case VerdictKind::kNoImprovement:
+      return "no improvement";
+    case VerdictKind::kNotIdentifiable:
+      return "not identifiable";
+    case VerdictKind::kUnexplainedResidual:
+      return "unexplained residual";
   }
   return "?";
 }

@@ -22,8 +22,8 @@ namespace bt::update {
 struct UpdateOptions {
   SignatureOptions signature;
   ResidualOptions residual;
-  double twin_duration_s = 1.0;    ///< Length of each twin simulation (after discard_s).
-  double twin_discard_s = 0.2;     ///< Settling time simulated and dropped.
+  double twin_duration_s = 1.0;  ///< Length of each twin simulation (after discard_s).
+  double twin_discard_s = 0.2;   ///< Settling time simulated and dropped.
   /// Seed of every twin simulation (common random numbers: the same for every evaluation).
   std::uint64_t seed = 1;
   /// Twin simulations per evaluation, each with its own seed (the same set for every
@@ -39,12 +39,12 @@ struct UpdateOptions {
   /// fresh single-seed twin, so that the intervals include the measured record's own
   /// realisation, which the profile likelihood cannot see (§3.5). 0: profile intervals only.
   int bootstrap_replicates = 8;
-  int bootstrap_evaluations = 10;  ///< Simulations per bootstrap refit.
+  int bootstrap_evaluations = 10;         ///< Simulations per bootstrap refit.
   std::string twin_channel = "vertical";  ///< Twin channel compared with the measured one.
-  int max_steps = 4;               ///< Effects added at most.
+  int max_steps = 4;                      ///< Effects added at most.
   /// Keep an effect only if it explains this fraction of the held-out residual sum of squares.
   double min_holdout_improvement = 0.05;
-  double min_aic_drop = 2.0;       ///< ...and lowers the fit AIC by at least this.
+  double min_aic_drop = 2.0;  ///< ...and lowers the fit AIC by at least this.
   /// ...and, when > 0, takes at least this share of its fit gain (sum of squares) from the
   /// residual groups of its own signature (EffectSpec::explains): an effect that mostly soaks
   /// up terms no effect stands for is model mismatch, not that effect (docs/update.md §3.6).
@@ -54,9 +54,9 @@ struct UpdateOptions {
   /// After the loop, a residual group whose RMS exceeds this many times the RMS that two
   /// twins of the final model leave between them (and 0.3) is reported as unexplained.
   double unexplained_factor = 3.0;
-  int ranking_evaluations = 10;    ///< Simulations per candidate while ranking (1-D search).
-  int refit_evaluations = 24;      ///< Simulations for the final refit of the chosen effect.
-  int profile_evaluations = 6;     ///< Bisection steps per interval end.
+  int ranking_evaluations = 10;  ///< Simulations per candidate while ranking (1-D search).
+  int refit_evaluations = 24;    ///< Simulations for the final refit of the chosen effect.
+  int profile_evaluations = 6;   ///< Bisection steps per interval end.
   /// Two effects whose residual changes have cosine >= this and AICs within min_aic_drop are
   /// "not identifiable" apart.
   double identifiability_cosine = 0.98;
@@ -69,10 +69,10 @@ struct UpdateOptions {
 
 /// One measured record (or segment) with the twin declared for it.
 struct Case {
-  std::string label;               ///< e.g. "cwru/130 (first half)".
-  std::vector<double> samples;     ///< The measured channel.
+  std::string label;            ///< e.g. "cwru/130 (first half)".
+  std::vector<double> samples;  ///< The measured channel.
   double fs_hz = 0.0;
-  twin::TwinParameters declared;   ///< Geometry, declared speed and load, defect, structure.
+  twin::TwinParameters declared;  ///< Geometry, declared speed and load, defect, structure.
   Family family = Family::kNone;
   /// Where the record's speed and load came from, e.g. "speed: file; load: twin default".
   std::string condition_source;
@@ -80,8 +80,8 @@ struct Case {
 
 struct UpdateProblem {
   std::vector<Case> fit;
-  std::vector<Case> holdout;       ///< May be empty: then the loop cannot test transfer.
-  std::string holdout_description; ///< e.g. "second half of the same record".
+  std::vector<Case> holdout;        ///< May be empty: then the loop cannot test transfer.
+  std::string holdout_description;  ///< e.g. "second half of the same record".
 };
 
 /// The twin declared for a measured recording: DefaultTwinParameters of the recording's bearing
@@ -119,10 +119,10 @@ struct ParamEstimate {
   /// bootstrap interval value ± t(0.975, n−1)·sd (docs/update.md §3.5).
   double lower95 = 0.0, upper95 = 0.0;
   double profile_lower95 = 0.0, profile_upper95 = 0.0;  ///< Conditional on the twin's seeds.
-  double bootstrap_sd = 0.0;            ///< sd of the bootstrap refits; 0 when not run.
-  int bootstrap_n = 0;                  ///< Bootstrap refits behind bootstrap_sd.
+  double bootstrap_sd = 0.0;  ///< sd of the bootstrap refits; 0 when not run.
+  int bootstrap_n = 0;        ///< Bootstrap refits behind bootstrap_sd.
   bool lower_at_bound = false, upper_at_bound = false;
-  bool identifiable = true;             ///< False when the profile is flat to both bounds.
+  bool identifiable = true;  ///< False when the profile is flat to both bounds.
 };
 
 /// The error metrics reported before and after each step (docs/update.md §1.3).
@@ -134,7 +134,7 @@ struct Metrics {
   double spectral_distance = 0.0;          ///< Band energies.
   double resonance = 0.0;                  ///< Centroid term.
   double rms_error_pct = 0.0, kurtosis_error_pct = 0.0, crest_error_pct = 0.0;
-  double aic = 0.0;                        ///< n·ln(RSS/n) + 2k.
+  double aic = 0.0;  ///< n·ln(RSS/n) + 2k.
   int num_terms = 0;
 };
 
@@ -151,7 +151,7 @@ struct Step {
   bool accepted = false;
   std::vector<ParamEstimate> params;
   Metrics fit_before, fit_after, holdout_before, holdout_after;
-  std::vector<CandidateScore> ranking;  ///< Best first.
+  std::vector<CandidateScore> ranking;    ///< Best first.
   std::vector<EffectKind> confused_with;  ///< Effects not identifiable apart from this one.
   std::string note;
 };
@@ -191,14 +191,14 @@ struct Verdict {
 std::ostream& operator<<(std::ostream& os, const Verdict& v);
 
 struct UpdateResult {
-  std::vector<Step> steps;        ///< Accepted steps, then the rejected final attempt if any.
+  std::vector<Step> steps;  ///< Accepted steps, then the rejected final attempt if any.
   Verdict verdict;
   std::vector<EffectKind> added;
   /// Residual groups of the final model (held-out data, else fit data) far above the noise
   /// floor that no added effect explains, largest first (options.unexplained_factor).
   std::vector<TermGroup> unexplained;
   Metrics initial_fit, initial_holdout, final_fit, final_holdout;
-  std::vector<CaseError> cases;   ///< Every fit and held-out record.
+  std::vector<CaseError> cases;  ///< Every fit and held-out record.
   std::string holdout_description;
   /// For the plots: the first fit case's measured SES and the twin's before and after.
   Signature measured, twin_before, twin_after;

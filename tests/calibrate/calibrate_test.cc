@@ -18,7 +18,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path FreshDir(const std::string& name) { return bt::test_support::FreshDir("bt_calibrate_", name); }
+fs::path FreshDir(const std::string& name) {
+  return bt::test_support::FreshDir("bt_calibrate_", name);
+}
 
 SyntheticRun KnownRun() { return test_support::KnownShortRun(); }
 
@@ -29,7 +31,7 @@ class KnownTruth : public ::testing::Test {
     spec_ = new SyntheticRun(KnownRun());
     const RunSource run = WriteSyntheticRun(*spec_, *dir_ / "run", 2, Progress(true));
     CalibrateOptions o;
-    o.seed = 5;  // The twin map's noise differs from the run's.
+    o.seed = 5;           // The twin map's noise differs from the run's.
     o.twin_map.jobs = 3;  // Deterministic compares it with a one-thread calibration.
     calibration_ = new Calibration(Calibrate(run, o, Progress(true)));
   }
@@ -90,7 +92,8 @@ TEST_F(KnownTruth, TrajectoryWithin10Percent) {
   for (const auto& p : c.defect) {
     if (p.time_s < c.fpt_time_s) continue;
     const double truth = spec_->WidthAt(p.time_s);
-    EXPECT_NEAR(DefectWidthAt(c, p.time_s), truth, 0.10 * truth) << "fitted curve at t = " << p.time_s;
+    EXPECT_NEAR(DefectWidthAt(c, p.time_s), truth, 0.10 * truth)
+        << "fitted curve at t = " << p.time_s;
     ++checked;
   }
   EXPECT_GE(checked, 8);
@@ -140,7 +143,8 @@ TEST_F(KnownTruth, JsonRoundTripAndSchema) {
       ADD_FAILURE() << "a 1x1 covariance for 2 fitted parameters was accepted";
     } catch (const DataError& e) {
       EXPECT_NE(std::string(e.what()).find("small.json"), std::string::npos) << e.what();
-      EXPECT_NE(std::string(e.what()).find("degradation_curve.num_fitted"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("degradation_curve.num_fitted"), std::string::npos)
+          << e.what();
     }
   }
 }
@@ -167,17 +171,17 @@ TEST_F(KnownTruth, RoundTripThroughGenerate) {
   const auto* r2 = c2.defect_law.FindParameter("c1");
   // Both rates are estimates with their own noise: they agree when their difference lies in
   // the 95% interval of a difference of two independent estimates.
-  EXPECT_LE(std::fabs(r2->value - r1->value),
-            1.96 * std::hypot(r1->std_error, r2->std_error))
-      << "rates " << r1->value << " ± " << r1->std_error << " and " << r2->value << " ± " << r2->std_error;
+  EXPECT_LE(std::fabs(r2->value - r1->value), 1.96 * std::hypot(r1->std_error, r2->std_error))
+      << "rates " << r1->value << " ± " << r1->std_error << " and " << r2->value << " ± "
+      << r2->std_error;
   // Pointwise, the two curves' 95% intervals overlap.
   for (const auto& p : c.defect) {
     if (p.time_s < std::max(c.fpt_time_s, c2.fpt_time_s)) continue;
     const auto b1 = fit::ConfidenceBand(c.defect_law, p.time_s - c.fpt_time_s);
     const auto b2 = fit::ConfidenceBand(c2.defect_law, p.time_s - c2.fpt_time_s);
     EXPECT_TRUE(b1.first <= b2.second && b2.first <= b1.second)
-        << "t = " << p.time_s << ": [" << b1.first << ", " << b1.second << "] vs [" << b2.first << ", "
-        << b2.second << "]";
+        << "t = " << p.time_s << ": [" << b1.first << ", " << b1.second << "] vs [" << b2.first
+        << ", " << b2.second << "]";
   }
 }
 

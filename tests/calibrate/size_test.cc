@@ -44,15 +44,16 @@ TEST(SizeCli, BadInputNamesTheFileAndWritesNothing) {
   const fs::path dir = test_support::FreshDir("bt_size_", "bad");
   const fs::path out = dir / "out.json";
   // A missing file: DataError (3), named.
-  CliResult r = Exec("--file " + (dir / "nope.mat").string() +
-                     " --format cwru --bearing 6205 --rpm 1797 --fault outer --json " + out.string());
+  CliResult r =
+      Exec("--file " + (dir / "nope.mat").string() +
+           " --format cwru --bearing 6205 --rpm 1797 --fault outer --json " + out.string());
   EXPECT_EQ(r.code, 3) << r.out;
   EXPECT_NE(r.out.find("nope.mat"), std::string::npos) << r.out;
   // A file that is not a MAT file: DataError, named.
   const fs::path junk = dir / "junk.mat";
   std::ofstream(junk) << "not a mat file\n";
-  r = Exec("--file " + junk.string() + " --format cwru --bearing 6205 --rpm 1797 --fault outer --json " +
-           out.string());
+  r = Exec("--file " + junk.string() +
+           " --format cwru --bearing 6205 --rpm 1797 --fault outer --json " + out.string());
   EXPECT_EQ(r.code, 3) << r.out;
   EXPECT_NE(r.out.find("junk.mat"), std::string::npos) << r.out;
   // Flags: an unknown bearing, and --file without --fault, are configuration errors (2).
@@ -78,9 +79,11 @@ TEST(SizeCli, Cwru234JsonAndDeterminism) {
   const fs::path file = RecordOrEmpty("234");
   if (file.empty()) GTEST_SKIP() << "CWRU 234.mat not in the data root: " << DataRootHelp();
   const fs::path dir = test_support::FreshDir("bt_size_", "234");
-  const CliResult r = Exec("--dataset cwru 234 --quiet --jobs 3 --json " + (dir / "a.json").string());
+  const CliResult r =
+      Exec("--dataset cwru 234 --quiet --jobs 3 --json " + (dir / "a.json").string());
   ASSERT_EQ(r.code, 0) << r.out;
-  ASSERT_EQ(Exec("--dataset cwru 234 --quiet --jobs 1 --json " + (dir / "b.json").string()).code, 0);
+  ASSERT_EQ(Exec("--dataset cwru 234 --quiet --jobs 1 --json " + (dir / "b.json").string()).code,
+            0);
   const nlohmann::json j = ReadJson(dir / "a.json");
   EXPECT_EQ(j["schema_version"], "bearingtwin.size/1");
   EXPECT_EQ(j["fault"], "outer");
@@ -115,9 +118,11 @@ TEST(SizeCwru, DISABLED_EdmWidthsRankAndLieWithinFactor1_5) {
   if (!root) GTEST_SKIP() << DataRootHelp();
   std::map<std::string, std::vector<std::pair<double, double>>> by_fault;  // fault → (true, est)
   int within = 0, total = 0;
-  std::printf("| record | fault | EDM width mm | size mm | 95%% interval mm | kurtosis meas / twin | "
-              "SES line SNR meas / twin | band kurt2 meas / twin | energy 0–fs/6, fs/6–fs/3, fs/3–fs/2 "
-              "meas / twin | resonance Hz (ζ) | level-match gain |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "| record | fault | EDM width mm | size mm | 95%% interval mm | kurtosis meas / twin | "
+      "SES line SNR meas / twin | band kurt2 meas / twin | energy 0–fs/6, fs/6–fs/3, fs/3–fs/2 "
+      "meas / twin | resonance Hz (ζ) | level-match gain "
+      "|\n|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const std::string& id : ingest::CatalogRecordIds("cwru")) {
     const ingest::RecordSpec spec = ingest::ResolveRecord("cwru", id, *root);
     if (spec.fault_size_m <= 0 || !fs::exists(spec.file)) continue;
@@ -138,14 +143,16 @@ TEST(SizeCwru, DISABLED_EdmWidthsRankAndLieWithinFactor1_5) {
                     f.band_energy_share[2]);
       return std::string(b);
     };
-    std::printf("| %s | %s | %.3f | %.3f | %.3f–%.3f%s | %.2f / %.2f | %.1f / %.1f | %.2f / %.2f | %s / %s | "
-                "%.0f (%.3f)%s | %.3g |\n",
-                id.c_str(), r.fault.c_str(), truth * 1e3, r.defect_width_m * 1e3, r.lower95_m * 1e3,
-                r.upper95_m * 1e3, r.saturated ? " (grid end)" : "", r.measured.kurtosis,
-                r.twin_at_estimate.kurtosis, r.measured.fault_line_snr, r.twin_at_estimate.fault_line_snr,
-                r.measured.band_kurtosis, r.twin_at_estimate.band_kurtosis, share(r.measured).c_str(),
-                share(r.twin_at_estimate).c_str(), r.structure.resonance_hz, r.structure.damping_ratio,
-                r.structure.identified ? "" : " not identified", r.level_match_gain);
+    std::printf(
+        "| %s | %s | %.3f | %.3f | %.3f–%.3f%s | %.2f / %.2f | %.1f / %.1f | %.2f / %.2f | %s / %s "
+        "| "
+        "%.0f (%.3f)%s | %.3g |\n",
+        id.c_str(), r.fault.c_str(), truth * 1e3, r.defect_width_m * 1e3, r.lower95_m * 1e3,
+        r.upper95_m * 1e3, r.saturated ? " (grid end)" : "", r.measured.kurtosis,
+        r.twin_at_estimate.kurtosis, r.measured.fault_line_snr, r.twin_at_estimate.fault_line_snr,
+        r.measured.band_kurtosis, r.twin_at_estimate.band_kurtosis, share(r.measured).c_str(),
+        share(r.twin_at_estimate).c_str(), r.structure.resonance_hz, r.structure.damping_ratio,
+        r.structure.identified ? "" : " not identified", r.level_match_gain);
   }
   if (total == 0) GTEST_SKIP() << "no CWRU fault record in " << root->string();
   // Ranking: for every pair of records of one fault type with different EDM widths, the
@@ -154,8 +161,9 @@ TEST(SizeCwru, DISABLED_EdmWidthsRankAndLieWithinFactor1_5) {
     for (const auto& a : v) {
       for (const auto& b : v) {
         if (a.first < b.first) {
-          EXPECT_LT(a.second, b.second) << fault << ": EDM " << a.first * 1e3 << " mm sized " << a.second * 1e3
-                                        << " mm, EDM " << b.first * 1e3 << " mm sized " << b.second * 1e3 << " mm";
+          EXPECT_LT(a.second, b.second)
+              << fault << ": EDM " << a.first * 1e3 << " mm sized " << a.second * 1e3 << " mm, EDM "
+              << b.first * 1e3 << " mm sized " << b.second * 1e3 << " mm";
         }
       }
     }

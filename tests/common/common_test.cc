@@ -27,7 +27,8 @@ std::string ReadAll(const fs::path& p) {
 // FIPS 180-2 test vectors.
 TEST(Sha256, KnownVectors) {
   EXPECT_EQ(bt::Sha256Hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
-  EXPECT_EQ(bt::Sha256Hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  EXPECT_EQ(bt::Sha256Hex("abc"),
+            "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
   EXPECT_EQ(bt::Sha256Hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"),
             "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
   EXPECT_EQ(bt::Sha256Hex(std::string(1000000, 'a')),
@@ -56,21 +57,26 @@ TEST(Sha256, FileMatchesSha256sum) {
 TEST(AtomicFile, FailedWriteLeavesNothing) {
   fs::path d = TempDir("atomic");
   fs::path f = d / "out.json";
-  EXPECT_THROW(bt::WriteFileAtomic(f, [](std::ostream& o) {
-                 o << "partial";
-                 throw bt::DataError("boom");
-               }),
+  EXPECT_THROW(bt::WriteFileAtomic(f,
+                                   [](std::ostream& o) {
+                                     o << "partial";
+                                     throw bt::DataError("boom");
+                                   }),
                bt::DataError);
   EXPECT_FALSE(fs::exists(f));
   bt::WriteFileAtomic(f, std::string("old"));
-  EXPECT_THROW(bt::WriteFileAtomic(f, [](std::ostream& o) {
-                 o << "new but partial";
-                 throw bt::DataError("boom");
-               }),
+  EXPECT_THROW(bt::WriteFileAtomic(f,
+                                   [](std::ostream& o) {
+                                     o << "new but partial";
+                                     throw bt::DataError("boom");
+                                   }),
                bt::DataError);
   EXPECT_EQ(ReadAll(f), "old");
   int entries = 0;
-  for (auto& e : fs::directory_iterator(d)) { (void)e; ++entries; }
+  for (auto& e : fs::directory_iterator(d)) {
+    (void)e;
+    ++entries;
+  }
   EXPECT_EQ(entries, 1) << "a temporary file was left behind";
 }
 
@@ -121,11 +127,15 @@ TEST(JsonSchema, AcceptsAndRejects) {
       "xs": {"type": "array", "minItems": 2, "items": {"$ref": "#/$defs/pos"}},
       "n": {"type": "integer", "minimum": 1, "maximum": 3}
     }})");
-  EXPECT_TRUE(bt::ValidateJsonSchema(schema, nlohmann::json::parse(R"({"v":"s/1","xs":[1,2],"n":2,"kind":"a"})")).empty());
-  auto errs = bt::ValidateJsonSchema(schema, nlohmann::json::parse(R"({"v":"s/2","xs":[1,-2],"n":4,"kind":"c","extra":1})"));
+  EXPECT_TRUE(bt::ValidateJsonSchema(
+                  schema, nlohmann::json::parse(R"({"v":"s/1","xs":[1,2],"n":2,"kind":"a"})"))
+                  .empty());
+  auto errs = bt::ValidateJsonSchema(
+      schema, nlohmann::json::parse(R"({"v":"s/2","xs":[1,-2],"n":4,"kind":"c","extra":1})"));
   ASSERT_EQ(errs.size(), 5u);
   auto has = [&](const std::string& s) {
-    for (auto& e : errs) if (e.find(s) != std::string::npos) return true;
+    for (auto& e : errs)
+      if (e.find(s) != std::string::npos) return true;
     return false;
   };
   EXPECT_TRUE(has("/v: must be"));
@@ -134,7 +144,8 @@ TEST(JsonSchema, AcceptsAndRejects) {
   EXPECT_TRUE(has("/kind:"));
   EXPECT_TRUE(has("/extra:"));
   EXPECT_FALSE(bt::ValidateJsonSchema(schema, nlohmann::json::parse(R"({"v":"s/1"})")).empty());
-  EXPECT_THROW(bt::ValidateJsonSchema(nlohmann::json::parse(R"({"pattern":"x"})"), 1), bt::ConfigError);
+  EXPECT_THROW(bt::ValidateJsonSchema(nlohmann::json::parse(R"({"pattern":"x"})"), 1),
+               bt::ConfigError);
 }
 
 // The plot is a complete SVG document with one path per line series and the labels escaped.
@@ -148,7 +159,8 @@ TEST(SvgPlot, RendersSeriesAndEscapes) {
   EXPECT_NE(svg.find("a&lt;b"), std::string::npos);
   EXPECT_NE(svg.find("t&amp;t"), std::string::npos);
   std::size_t paths = 0;
-  for (std::size_t p = svg.find("<path"); p != std::string::npos; p = svg.find("<path", p + 1)) ++paths;
+  for (std::size_t p = svg.find("<path"); p != std::string::npos; p = svg.find("<path", p + 1))
+    ++paths;
   EXPECT_EQ(paths, 2u);
 }
 

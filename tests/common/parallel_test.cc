@@ -19,7 +19,8 @@ TEST(ParallelFor, EveryIndexRunsOnceIntoItsOwnSlot) {
   for (int jobs : {0, 1, 2, 7}) {
     std::vector<int> hits(100, 0);
     ParallelFor(hits.size(), ResolveJobs(jobs), [&](std::size_t i) { hits[i] += 1; });
-    for (std::size_t i = 0; i < hits.size(); ++i) EXPECT_EQ(hits[i], 1) << "jobs " << jobs << " i " << i;
+    for (std::size_t i = 0; i < hits.size(); ++i)
+      EXPECT_EQ(hits[i], 1) << "jobs " << jobs << " i " << i;
   }
   ParallelFor(0, 4, [](std::size_t) { FAIL() << "no task for n = 0"; });
 }

@@ -24,15 +24,16 @@ TEST(HtmlReport, InlinesWrittenPlotsAndNotesMissingOnes) {
   o.title = "a <title>";
   const std::string svg = bt::RenderSvgPlot({{"s", {0, 1, 2}, {1, 2, 3}}}, {}, o);
   std::ofstream(dir / "a.svg") << svg;
-  const std::string md = "# Report <1>\n\n| k | v |\n|---|---|\n| x | `1 < 2` |\n| y | **3** |\n\n"
-                         "![a](a.svg)\n\n![b](b.svg)\n\n- one\n- two\n";
+  const std::string md =
+      "# Report <1>\n\n| k | v |\n|---|---|\n| x | `1 < 2` |\n| y | **3** |\n\n"
+      "![a](a.svg)\n\n![b](b.svg)\n\n- one\n- two\n";
   bt::Provenance prov;
   prov.command_line = "calibrate --dataset xjtu 2_5";
   prov.seed = 7;
   prov.inputs.push_back({"x/1.csv", "abc123"});
   const std::string html = bt::RenderHtmlReport(md, dir, prov);
-  EXPECT_EQ(Count(html, "<svg"), 1u);       // a.svg inlined, b.svg absent.
-  EXPECT_EQ(Count(html, "<?xml"), 0u);      // No XML prolog inside the HTML.
+  EXPECT_EQ(Count(html, "<svg"), 1u);   // a.svg inlined, b.svg absent.
+  EXPECT_EQ(Count(html, "<?xml"), 0u);  // No XML prolog inside the HTML.
   EXPECT_NE(html.find("(plot b.svg was not written)"), std::string::npos);
   EXPECT_NE(html.find("<title>Report &lt;1&gt;</title>"), std::string::npos);
   EXPECT_EQ(Count(html, "<th>k</th>"), 1u);

@@ -42,10 +42,13 @@ TEST(VersionCli, EveryToolPrintsVersionAndCommit) {
     }
     const auto r = bt::test_support::RunCommand(path + " --version");
     EXPECT_EQ(r.exit_code, 0) << tool << ": " << r.out;
-    EXPECT_EQ(r.out, tool + " (bearingtwin) " + BT_PROJECT_VERSION + ", git " + bt::GitCommit() + "\n")
+    EXPECT_EQ(r.out,
+              tool + " (bearingtwin) " + BT_PROJECT_VERSION + ", git " + bt::GitCommit() + "\n")
         << tool;
     // --help names the flag, so users can find it.
-    EXPECT_NE(bt::test_support::RunCommand(path + " --help").out.find("--version"), std::string::npos) << tool;
+    EXPECT_NE(bt::test_support::RunCommand(path + " --help").out.find("--version"),
+              std::string::npos)
+        << tool;
   }
 }
 

@@ -27,8 +27,8 @@ struct Series {
 };
 
 // y = phi + c0·exp(c1·t) + sigma·N(0, 1) at n evenly spaced times in [t_begin, t_end].
-Series Exponential(std::uint64_t seed, int n, double c0, double c1, double sigma,
-                   double phi = 0.0, double t_begin = 0.0, double t_end = kTMax) {
+Series Exponential(std::uint64_t seed, int n, double c0, double c1, double sigma, double phi = 0.0,
+                   double t_begin = 0.0, double t_end = kTMax) {
   GaussianNoise noise(seed);
   Series s;
   s.t = Linspace(t_begin, t_end, n);
@@ -54,8 +54,7 @@ void ExpectConfigError(F&& mutate, const std::string& field) {
     options.Validate();
     FAIL() << "expected ConfigError for " << field;
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("FitOptions::" + field), std::string::npos)
-        << e.what();
+    EXPECT_NE(std::string(e.what()).find("FitOptions::" + field), std::string::npos) << e.what();
   }
 }
 
@@ -67,18 +66,23 @@ TEST(FitOptionsTest, DefaultsAreValid) {
 TEST(FitOptionsTest, RejectsEachBadField) {
   ExpectConfigError([](FitOptions& o) { o.zeta = 0.0; }, "zeta");
   ExpectConfigError([](FitOptions& o) { o.zeta = 1.0; }, "zeta");
-  ExpectConfigError([](FitOptions& o) {
-    o.law = DegradationLaw::kGebraeel;
-    o.zeta = 0.5;
-  }, "zeta");
+  ExpectConfigError(
+      [](FitOptions& o) {
+        o.law = DegradationLaw::kGebraeel;
+        o.zeta = 0.5;
+      },
+      "zeta");
   ExpectConfigError([](FitOptions& o) { o.loss_scale = 0.0; }, "loss_scale");
   ExpectConfigError([](FitOptions& o) { o.max_rate_span = 0.0; }, "max_rate_span");
   ExpectConfigError([](FitOptions& o) { o.max_rate_span = 301.0; }, "max_rate_span");
   ExpectConfigError([](FitOptions& o) { o.num_grid_starts = -1; }, "num_grid_starts");
   ExpectConfigError([](FitOptions& o) { o.max_iterations = 0; }, "max_iterations");
   ExpectConfigError([](FitOptions& o) { o.max_scale_passes = 0; }, "max_scale_passes");
-  ExpectConfigError([](FitOptions& o) { o.initial_guess = StartingPoint{-1.0, 0.0, 0.0}; },
-                    "initial_guess.amplitude");
+  ExpectConfigError(
+      [](FitOptions& o) {
+        o.initial_guess = StartingPoint{-1.0, 0.0, 0.0};
+      },
+      "initial_guess.amplitude");
   ExpectConfigError([](FitOptions& o) { o.value_unit = ""; }, "value_unit");
   ExpectConfigError([](FitOptions& o) { o.loss = static_cast<RobustLoss>(9); }, "loss");
 }
@@ -253,8 +257,8 @@ TEST(FitDegradationTest, ConvergesAcrossRegimes) {
   struct Case {
     double c0, c1, sigma, t_begin;
   };
-  for (const Case& c : {Case{1e-6, 2e-4, 1e-4, 0.0}, Case{5.0, -2e-5, 0.05, 0.0},
-                        Case{kC0, kC1, 0.02, 5e4}}) {
+  for (const Case& c :
+       {Case{1e-6, 2e-4, 1e-4, 0.0}, Case{5.0, -2e-5, 0.05, 0.0}, Case{kC0, kC1, 0.02, 5e4}}) {
     const Series s = Exponential(41, 80, c.c0, c.c1, c.sigma, 0.0, c.t_begin);
     const DegradationFit fit = FitDegradation(s.t, s.y);
     ASSERT_TRUE(fit.usable) << BriefReport(fit);

@@ -229,8 +229,10 @@ TEST(DetectFptTest, PersistenceRejectsABlipAndKeepsTheRealOnset) {
 }
 
 TEST(FptOptionsTest, PersistenceFractionMustBeAFraction) {
-  ExpectConfigError([](FptOptions& o) { o.min_persistence_fraction = -0.1; }, "min_persistence_fraction");
-  ExpectConfigError([](FptOptions& o) { o.min_persistence_fraction = 1.5; }, "min_persistence_fraction");
+  ExpectConfigError([](FptOptions& o) { o.min_persistence_fraction = -0.1; },
+                    "min_persistence_fraction");
+  ExpectConfigError([](FptOptions& o) { o.min_persistence_fraction = 1.5; },
+                    "min_persistence_fraction");
   EXPECT_NO_THROW(PersistentFptOptions().Validate());
 }
 

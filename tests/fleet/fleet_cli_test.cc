@@ -7,8 +7,8 @@
 #include "common/json_schema.h"
 #include "fleet/fleet.h"
 #include "fleet_fixture.h"
-#include "support/run_cli.h"
 #include "support/fresh_dir.h"
+#include "support/run_cli.h"
 
 namespace bt::fleet {
 namespace {
@@ -30,23 +30,28 @@ TEST(CalibrateManifest, SerialAndThreadedAgreeAndResume) {
   const fs::path d = test_support::FreshDir("bt_fleetcli_", "calibrate");
   const fs::path manifest = test::WriteManifest(d, 1);  // Small: the suite also runs under ASan.
   const fs::path out = d / "out";
-  const std::string cmd = "calibrate --manifest " + manifest.string() + " --out-dir " + out.string();
+  const std::string cmd =
+      "calibrate --manifest " + manifest.string() + " --out-dir " + out.string();
   const auto serial = Exec(cmd + " --jobs 1");
   EXPECT_EQ(serial.code, 3) << "the failing row's exit code\n" << serial.out;
   EXPECT_NE(serial.out.find("few FAILED"), std::string::npos) << serial.out;
-  EXPECT_NE(serial.out.find("[2/2]"), std::string::npos) << "one progress line per run\n" << serial.out;
+  EXPECT_NE(serial.out.find("[2/2]"), std::string::npos) << "one progress line per run\n"
+                                                         << serial.out;
 
   // The row's JSON is the one the single-run command writes, and names that command.
   const json a = ReadJson(out / "a" / "calibration.json");
   EXPECT_TRUE(calibrate::ValidateCalibrationSchema(a).empty());
   const std::string single = a["provenance"]["command_line"].get<std::string>();
-  EXPECT_NE(single.find("--out " + (out / "a" / "calibration.json").string()), std::string::npos) << single;
+  EXPECT_NE(single.find("--out " + (out / "a" / "calibration.json").string()), std::string::npos)
+      << single;
   fs::rename(out, d / "serial");
   const char* bin = std::getenv("BT_BIN_DIR");
   const std::string path = "PATH=" + std::string(bin ? bin : BT_BINARY_DIR "/bin") + ":$PATH ";
   ASSERT_EQ(std::system((path + single + " >/dev/null 2>&1").c_str()), 0) << single;
-  EXPECT_EQ(ReadText(out / "a" / "calibration.json"), ReadText(d / "serial" / "a" / "calibration.json"));
-  EXPECT_EQ(ReadText(out / "a" / "report" / "report.md"), ReadText(d / "serial" / "a" / "report" / "report.md"));
+  EXPECT_EQ(ReadText(out / "a" / "calibration.json"),
+            ReadText(d / "serial" / "a" / "calibration.json"));
+  EXPECT_EQ(ReadText(out / "a" / "report" / "report.md"),
+            ReadText(d / "serial" / "a" / "report" / "report.md"));
   fs::remove_all(out);
 
   // --jobs 2: the same bytes in every file; the summary differs only in its provenance.
@@ -63,7 +68,8 @@ TEST(CalibrateManifest, SerialAndThreadedAgreeAndResume) {
   EXPECT_FALSE(fs::exists(out / "few")) << "a failed row writes nothing";
   // The headline figures are those of the row's own JSON.
   EXPECT_EQ(summary["runs"][0]["headline"]["fpt_time_s"], a["fpt"]["time_s"]);
-  EXPECT_EQ(summary["runs"][0]["headline"]["defect_rate_per_s"], a["degradation_curve"]["rate_per_s"]);
+  EXPECT_EQ(summary["runs"][0]["headline"]["defect_rate_per_s"],
+            a["degradation_curve"]["rate_per_s"]);
 
   // Again: the finished row is skipped, the failed one is tried again.
   const auto again = Exec(cmd);
@@ -79,11 +85,14 @@ TEST(CalibrateManifest, SerialAndThreadedAgreeAndResume) {
 TEST(CalibrateManifest, BadManifestExitsWithDataErrorAndWritesNothing) {
   const fs::path d = test_support::FreshDir("bt_fleetcli_", "bad");
   std::ofstream(d / "runs.csv") << "id,run\nx,2_5\n";
-  const auto r = Exec("calibrate --manifest " + (d / "runs.csv").string() + " --out-dir " + (d / "out").string());
+  const auto r = Exec("calibrate --manifest " + (d / "runs.csv").string() + " --out-dir " +
+                      (d / "out").string());
   EXPECT_EQ(r.code, 3) << r.out;
-  EXPECT_NE(r.out.find((d / "runs.csv").string() + ":1: the header needs"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find((d / "runs.csv").string() + ":1: the header needs"), std::string::npos)
+      << r.out;
   EXPECT_FALSE(fs::exists(d / "out" / "summary.json"));
-  const auto usage = Exec("calibrate --manifest " + (d / "runs.csv").string() + " --dataset xjtu 2_5");
+  const auto usage =
+      Exec("calibrate --manifest " + (d / "runs.csv").string() + " --dataset xjtu 2_5");
   EXPECT_EQ(usage.code, 2) << usage.out;
   fs::remove_all(d);
 }
@@ -95,7 +104,8 @@ const char* kGrid = R"({"format": "cwru", "bearing": "6205", "rpm": [1730, 1797]
 TEST(GenerateGrid, OneRecordPerCombinationIndexAndThreads) {
   const fs::path d = test_support::FreshDir("bt_fleetcli_", "grid");
   std::ofstream(d / "grid.json") << kGrid;
-  const std::string cmd = "generate --grid " + (d / "grid.json").string() + " --out " + (d / "out").string();
+  const std::string cmd =
+      "generate --grid " + (d / "grid.json").string() + " --out " + (d / "out").string();
   const auto serial = Exec(cmd + " --jobs 1 --quiet");
   ASSERT_EQ(serial.code, 0) << serial.out;
   fs::rename(d / "out", d / "serial");
@@ -120,13 +130,15 @@ TEST(GenerateGrid, OneRecordPerCombinationIndexAndThreads) {
   // pandas reads the index: one row per record, labels as columns, parameter JSON that parses.
   // Debian's python3-pandas (scripts/setup.sh) belongs to /usr/bin/python3.
   const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  if (std::system((python + " -c 'import pandas' 2>/dev/null").c_str()) != 0) GTEST_SKIP() << "no pandas";
-  const std::string py = "import json, pandas as pd; t = pd.read_csv('" + (d / "out" / "index.csv").string() +
-                         "'); p = [json.loads(x) for x in t.params_json]; "
-                         "assert len(t) == 8 and list(t.rpm) == [1730]*4 + [1797]*4, t; "
-                         "assert all(abs(q['parameters']['operating']['shaft_speed_hz'] - r / 60) < 1e-12 "
-                         "for q, r in zip(p, t.rpm)); assert list(t.fault[:2]) == ['none', 'none']; "
-                         "assert t.file[0] == 'r0001/r0001.mat'";
+  if (std::system((python + " -c 'import pandas' 2>/dev/null").c_str()) != 0)
+    GTEST_SKIP() << "no pandas";
+  const std::string py =
+      "import json, pandas as pd; t = pd.read_csv('" + (d / "out" / "index.csv").string() +
+      "'); p = [json.loads(x) for x in t.params_json]; "
+      "assert len(t) == 8 and list(t.rpm) == [1730]*4 + [1797]*4, t; "
+      "assert all(abs(q['parameters']['operating']['shaft_speed_hz'] - r / 60) < 1e-12 "
+      "for q, r in zip(p, t.rpm)); assert list(t.fault[:2]) == ['none', 'none']; "
+      "assert t.file[0] == 'r0001/r0001.mat'";
   EXPECT_EQ(std::system((python + " -c \"" + py + "\"").c_str()), 0);
   fs::remove_all(d);
 }
@@ -134,12 +146,15 @@ TEST(GenerateGrid, OneRecordPerCombinationIndexAndThreads) {
 TEST(GenerateGrid, BadGridAndBadRows) {
   const fs::path d = test_support::FreshDir("bt_fleetcli_", "badgrid");
   std::ofstream(d / "axes.json") << R"({"rpm": [1750], "colour": ["red"]})";
-  const auto r = Exec("generate --quiet --grid " + (d / "axes.json").string() + " --out " + (d / "o1").string());
+  const auto r = Exec("generate --quiet --grid " + (d / "axes.json").string() + " --out " +
+                      (d / "o1").string());
   EXPECT_EQ(r.code, 3) << r.out;
   EXPECT_NE(r.out.find("key 'colour': unknown axis"), std::string::npos) << r.out;
   // An unknown effect field fails its rows only (ConfigError, exit 2); the others are written.
-  std::ofstream(d / "effects.json") << R"({"rpm": 1750, "duration_s": 0.02, "effects": [{}, {"wobble": 1}]})";
-  const auto e = Exec("generate --quiet --grid " + (d / "effects.json").string() + " --out " + (d / "o2").string());
+  std::ofstream(d / "effects.json")
+      << R"({"rpm": 1750, "duration_s": 0.02, "effects": [{}, {"wobble": 1}]})";
+  const auto e = Exec("generate --quiet --grid " + (d / "effects.json").string() + " --out " +
+                      (d / "o2").string());
   EXPECT_EQ(e.code, 2) << e.out;
   EXPECT_TRUE(fs::exists(d / "o2" / "r0001" / "r0001.csv"));
   EXPECT_FALSE(fs::exists(d / "o2" / "r0002"));

@@ -4,8 +4,8 @@
 #include <gtest/gtest.h>
 
 #include "fleet_fixture.h"
-#include "support/run_cli.h"
 #include "support/fresh_dir.h"
+#include "support/run_cli.h"
 
 namespace bt::fleet {
 namespace {
@@ -18,7 +18,8 @@ const std::string kMpirun = std::string(BT_MPIRUN) + " --oversubscribe --allow-r
 TEST(FleetMpi, ThreeRanksMatchTheSerialRun) {
   const fs::path d = test_support::FreshDir("bt_fleetmpi_", "calibrate");
   const fs::path manifest = test::WriteManifest(d, 2);
-  const std::string cmd = "calibrate --quiet --manifest " + manifest.string() + " --out-dir " + (d / "out").string();
+  const std::string cmd =
+      "calibrate --quiet --manifest " + manifest.string() + " --out-dir " + (d / "out").string();
   const auto serial = Exec(cmd + " --jobs 1");
   ASSERT_EQ(serial.code, 3) << serial.out;
   fs::rename(d / "out", d / "serial");
@@ -33,15 +34,17 @@ TEST(FleetMpi, ThreeRanksMatchTheSerialRun) {
   // A second run under mpirun skips the finished rows and stops its workers cleanly.
   const auto again = Exec(cmd, kMpirun);
   EXPECT_EQ(again.code, 3) << again.out;
-  EXPECT_EQ(nlohmann::json::parse(test::ReadText(d / "out" / "summary.json"))["counts"]["skipped"], 2);
+  EXPECT_EQ(nlohmann::json::parse(test::ReadText(d / "out" / "summary.json"))["counts"]["skipped"],
+            2);
   fs::remove_all(d);
 }
 
 TEST(FleetMpi, BadManifestStopsEveryRank) {
   const fs::path d = test_support::FreshDir("bt_fleetmpi_", "bad");
   std::ofstream(d / "runs.csv") << "id,run\nx,2_5\n";
-  const auto r = Exec("calibrate --manifest " + (d / "runs.csv").string() + " --out-dir " + (d / "out").string(),
-                        kMpirun);
+  const auto r = Exec(
+      "calibrate --manifest " + (d / "runs.csv").string() + " --out-dir " + (d / "out").string(),
+      kMpirun);
   EXPECT_EQ(r.code, 3) << r.out;
   EXPECT_NE(r.out.find(":1: the header needs"), std::string::npos) << r.out;
   fs::remove_all(d);

@@ -46,7 +46,8 @@ struct StandIn {
 
   std::vector<Row> Rows() const {
     std::vector<Row> rows;
-    for (const auto& id : ids) rows.push_back({id, "test:" + id, {{"input", (dir / "in" / (id + ".txt")).string()}}, ""});
+    for (const auto& id : ids)
+      rows.push_back({id, "test:" + id, {{"input", (dir / "in" / (id + ".txt")).string()}}, ""});
     return rows;
   }
   RowJob Job(const std::string& options = "v1") {
@@ -54,12 +55,15 @@ struct StandIn {
     job.tool = "standin";
     job.options_key = options;
     job.headline_columns = {"length"};
-    job.inputs = [](const Row& row) { return RowInputs{fs::path(row.Cell("input")).parent_path(), {row.Cell("input")}}; };
+    job.inputs = [](const Row& row) {
+      return RowInputs{fs::path(row.Cell("input")).parent_path(), {row.Cell("input")}};
+    };
     job.run = [this](const Row& row, const fs::path& out) {
       ++runs;
       if (row.id == kill_at) {
         // Rows are committed by the main thread while the next one runs: wait for r1's.
-        for (int i = 0; i < 1000 && !fs::exists(dir / "out" / "r1" / kStampFile); ++i) ::usleep(10000);
+        for (int i = 0; i < 1000 && !fs::exists(dir / "out" / "r1" / kStampFile); ++i)
+          ::usleep(10000);
         ::kill(::getpid(), SIGKILL);
       }
       if (row.id == "bad") throw DataError(row.where + ": this row fails");
@@ -230,12 +234,15 @@ TEST(Manifest, HeaderErrorsNameFileAndLine) {
     return std::string("no error");
   };
   const std::string file = (d / "runs.csv").string();
-  EXPECT_NE(error_of("# comment\nid,run\na,2_5\n").find(file + ":2: the header needs the columns"), std::string::npos);
-  EXPECT_NE(error_of("id,dataset,run,colour\n").find(file + ":1: unknown column 'colour'"), std::string::npos);
+  EXPECT_NE(error_of("# comment\nid,run\na,2_5\n").find(file + ":2: the header needs the columns"),
+            std::string::npos);
+  EXPECT_NE(error_of("id,dataset,run,colour\n").find(file + ":1: unknown column 'colour'"),
+            std::string::npos);
   EXPECT_NE(error_of("").find(file + ": empty manifest"), std::string::npos);
   EXPECT_NE(error_of("id,dataset,run\n").find("no rows"), std::string::npos);
-  EXPECT_NE(error_of("id,dataset,run\n\"a,xjtu,2_5\n").find(file + ":2: a quoted cell is not closed"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of("id,dataset,run\n\"a,xjtu,2_5\n").find(file + ":2: a quoted cell is not closed"),
+      std::string::npos);
   fs::remove_all(d);
 }
 
@@ -245,14 +252,14 @@ TEST(Manifest, RowErrorsNameFileAndLineAndKeepTheOtherRows) {
   Write(d / "runs.csv",
         "id,dataset,run,folder,format,bearing,rpm,load_n,fault\n"
         "a,,,runA,xjtu,uer204,2250,11000,outer\n"
-        "b,cwru,130,,,,,,\n"              // 3: not a dataset calibrate takes
-        "a,,,runA,xjtu,uer204,2250,,\n"   // 4: duplicate id
-        "c,,,missing,xjtu,uer204,2250,,\n"  // 5: unreadable folder
-        "d,xjtu,9_9,,,,,,\n"              // 6: unknown run
-        "e,,,runA,xjtu,uer204,fast,,\n"   // 7: rpm not a number
-        "../up,,,runA,xjtu,uer204,2250,,\n"  // 8: id unfit for a folder
-        "f,xjtu,2_5,,,,,,\n"              // 9: fine
-        "g,,,runA,xjtu,nosuch,2250,,\n"   // 10: unknown bearing
+        "b,cwru,130,,,,,,\n"                          // 3: not a dataset calibrate takes
+        "a,,,runA,xjtu,uer204,2250,,\n"               // 4: duplicate id
+        "c,,,missing,xjtu,uer204,2250,,\n"            // 5: unreadable folder
+        "d,xjtu,9_9,,,,,,\n"                          // 6: unknown run
+        "e,,,runA,xjtu,uer204,fast,,\n"               // 7: rpm not a number
+        "../up,,,runA,xjtu,uer204,2250,,\n"           // 8: id unfit for a folder
+        "f,xjtu,2_5,,,,,,\n"                          // 9: fine
+        "g,,,runA,xjtu,nosuch,2250,,\n"               // 10: unknown bearing
         "h,,,runA,xjtu,uer204,2250,,outer,extra\n");  // 11: too many cells
   const std::vector<Row> rows = ReadManifest(d / "runs.csv", CalibrateLike(d));
   ASSERT_EQ(rows.size(), 10u);
@@ -262,7 +269,8 @@ TEST(Manifest, RowErrorsNameFileAndLineAndKeepTheOtherRows) {
     EXPECT_NE(rows[i].error.find(what), std::string::npos) << rows[i].error;
   };
   EXPECT_EQ(rows[0].error, "");
-  EXPECT_EQ(rows[0].Cell("folder"), (d / "runA").lexically_normal().string()) << "relative to the manifest";
+  EXPECT_EQ(rows[0].Cell("folder"), (d / "runA").lexically_normal().string())
+      << "relative to the manifest";
   expect_error(1, "3", "unknown dataset 'cwru'");
   expect_error(2, "4", "duplicate id 'a' (first on line 2)");
   expect_error(3, "5", "cannot be read");
@@ -281,7 +289,8 @@ TEST(Manifest, InvalidRowsWriteNothing) {
   const fs::path d = FreshDir("invalid");
   fs::create_directories(d / "runA");
   Write(d / "runA" / "1.csv", "x");
-  Write(d / "runs.csv", "id,folder,format,bearing,rpm\nok1,runA,xjtu,uer204,2250\nbad,nowhere,xjtu,uer204,2250\n");
+  Write(d / "runs.csv",
+        "id,folder,format,bearing,rpm\nok1,runA,xjtu,uer204,2250\nbad,nowhere,xjtu,uer204,2250\n");
   ManifestCommand c;
   c.manifest = d / "runs.csv";
   c.manifest_options = CalibrateLike(d);

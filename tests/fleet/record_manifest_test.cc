@@ -83,9 +83,9 @@ TEST(UpdateManifest, RowIsTheSingleRunUpdate) {
     m << "id,dataset,run\nor007,cwru,130\n";
   }
   // Short twins keep the row to seconds; the options are recorded in the row's command.
-  const auto r = Exec("update --manifest " + (d / "records.csv").string() + " --out-dir " +
-                      (d / "out").string() +
-                      " --twin-seconds 0.5 --twin-replicates 1 --bootstrap 0 --max-steps 1 --quiet");
+  const auto r = Exec(
+      "update --manifest " + (d / "records.csv").string() + " --out-dir " + (d / "out").string() +
+      " --twin-seconds 0.5 --twin-replicates 1 --bootstrap 0 --max-steps 1 --quiet");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_EQ(r.out.find("| step |"), std::string::npos) << "rows print no table\n" << r.out;
   const json row = ReadJson(d / "out" / "or007" / "update.json");

@@ -49,7 +49,8 @@ std::set<std::string> TempFiles(const fs::path& dir) {
 
 bool HasTempFile(const fs::path& dir) { return !TempFiles(dir).empty(); }
 
-bt::ingest::Recording BigRecording(std::size_t n, const std::vector<std::string>& names, double scale) {
+bt::ingest::Recording BigRecording(std::size_t n, const std::vector<std::string>& names,
+                                   double scale) {
   bt::ingest::Recording r;
   r.sample_rate_hz = 12000;
   r.condition.shaft_speed_hz = 29.95;
@@ -66,7 +67,8 @@ bt::ingest::Recording BigRecording(std::size_t n, const std::vector<std::string>
 /// Forks a child that writes `versions` recordings one after the other to `path`, and kills it
 /// as soon as the temporary file of version `kill_during` (0-based) shows up. Returns false if
 /// the child finished first.
-bool KillWriterMidWrite(const fs::path& path, Format format, const std::vector<bt::ingest::Recording>& versions,
+bool KillWriterMidWrite(const fs::path& path, Format format,
+                        const std::vector<bt::ingest::Recording>& versions,
                         std::size_t kill_during) {
   // Leftovers of an earlier killed writer are not this child's progress.
   const std::set<std::string> before = TempFiles(path.parent_path());
@@ -115,7 +117,8 @@ void CheckFormat(Format format, const fs::path& dir, const std::string& file,
   killed = KillWriterMidWrite(path, format, versions, 1);
   ASSERT_TRUE(fs::exists(path));
   const auto back = bt::ingest::ReadRecording(path, format);
-  EXPECT_EQ(back.num_samples(), killed ? samples : samples / 2) << "final file is not a complete version";
+  EXPECT_EQ(back.num_samples(), killed ? samples : samples / 2)
+      << "final file is not a complete version";
   EXPECT_EQ(back.channels.size(), channels.size());
   // Rerun after the kill, into the folder that still holds the dead writer's temporary file.
   bt::ingest::WriteRecording(path, versions[1], format);
@@ -125,7 +128,8 @@ void CheckFormat(Format format, const fs::path& dir, const std::string& file,
 TEST(CrashSafeWriters, KilledTextWriterLeavesNoPartialFile) {
   TempDir tmp;
   // ~8 MB of text: long enough to be caught mid-write.
-  CheckFormat(Format::kXjtu, tmp / "35Hz12kN/Bearing1_1", "7.csv", {"horizontal", "vertical"}, 200000);
+  CheckFormat(Format::kXjtu, tmp / "35Hz12kN/Bearing1_1", "7.csv", {"horizontal", "vertical"},
+              200000);
   // The run folder still lists exactly the one snapshot: temporary files are not snapshots.
   const auto refs = bt::ingest::MakeReader(Format::kXjtu)->ListRun(tmp / "35Hz12kN/Bearing1_1");
   ASSERT_EQ(refs.size(), 1u);
@@ -150,12 +154,15 @@ void WriteDegradingRun(const fs::path& dir, int snapshots, std::size_t rows) {
   std::normal_distribution<double> g(0.0, 1.0);
   for (int k = 1; k <= snapshots; ++k) {
     const double growth = k <= snapshots / 2 ? 0.0 : std::exp(0.45 * (k - snapshots / 2)) - 1.0;
-    r.channels = {{"horizontal", "g", std::vector<double>(rows)}, {"vertical", "g", std::vector<double>(rows)}};
+    r.channels = {{"horizontal", "g", std::vector<double>(rows)},
+                  {"vertical", "g", std::vector<double>(rows)}};
     for (std::size_t i = 0; i < rows; ++i) {
       const double t = static_cast<double>(i) / r.sample_rate_hz;
       const double since = std::fmod(t, 1.0 / bpfo_hz);
-      const double impulse = std::exp(-since * 800) * std::sin(2 * std::numbers::pi * resonance_hz * since);
-      for (auto& c : r.channels) c.samples[i] = 0.1 * (1 + 0.3 * growth) * g(rng) + 0.2 * growth * impulse;
+      const double impulse =
+          std::exp(-since * 800) * std::sin(2 * std::numbers::pi * resonance_hz * since);
+      for (auto& c : r.channels)
+        c.samples[i] = 0.1 * (1 + 0.3 * growth) * g(rng) + 0.2 * growth * impulse;
     }
     bt::ingest::WriteRecording(dir / (std::to_string(k) + ".csv"), r, Format::kXjtu);
   }
@@ -173,8 +180,10 @@ void ExpectOnlyCompleteFiles(const fs::path& out, const fs::path& ref) {
     if (p.extension() == ".json") {
       EXPECT_TRUE(nlohmann::json::accept(bytes)) << rel << " is not complete JSON";
 #ifdef BT_HAVE_CALIBRATE
-      if (nlohmann::json::accept(bytes) && nlohmann::json::parse(bytes).contains("schema_version") &&
-          nlohmann::json::parse(bytes).at("schema_version") == bt::calibrate::kCalibrationSchemaVersion) {
+      if (nlohmann::json::accept(bytes) &&
+          nlohmann::json::parse(bytes).contains("schema_version") &&
+          nlohmann::json::parse(bytes).at("schema_version") ==
+              bt::calibrate::kCalibrationSchemaVersion) {
         EXPECT_NO_THROW(bt::calibrate::LoadCalibration(p)) << rel;
       }
 #endif
@@ -186,19 +195,20 @@ void ExpectOnlyCompleteFiles(const fs::path& out, const fs::path& ref) {
     } else if (p.extension() == ".svg") {
       EXPECT_NE(bytes.rfind("</svg>"), std::string::npos) << rel << " is cut short";
     } else if (fs::exists(ref / rel)) {
-      EXPECT_EQ(bytes.size(), fs::file_size(ref / rel)) << rel << " differs in size from the complete run";
+      EXPECT_EQ(bytes.size(), fs::file_size(ref / rel))
+          << rel << " differs in size from the complete run";
     }
   }
 }
 
 struct Kill {
-  double fraction = 0;       ///< Of the reference run's wall time; ignored when at_first_temp.
+  double fraction = 0;         ///< Of the reference run's wall time; ignored when at_first_temp.
   bool at_first_temp = false;  ///< Kill when the first temporary output file appears.
 };
 
 /// Runs `argv` and kills it per `kill`; returns true if it was killed before it finished.
-bool RunAndKill(const std::vector<std::string>& argv, const fs::path& out, const fs::path& log, Kill kill,
-                Clock::duration reference) {
+bool RunAndKill(const std::vector<std::string>& argv, const fs::path& out, const fs::path& log,
+                Kill kill, Clock::duration reference) {
   fs::create_directories(log);
   const pid_t pid = SpawnCli(argv, log / "stdout.txt", log / "stderr.txt");
   EXPECT_GT(pid, 0);
@@ -221,7 +231,8 @@ bool RunAndKill(const std::vector<std::string>& argv, const fs::path& out, const
 }
 
 /// Kills `argv` (which writes under `out`) at several points, checks what is left, then reruns.
-void KillAtSeveralPoints(const std::vector<std::string>& argv, const fs::path& out, const fs::path& scratch) {
+void KillAtSeveralPoints(const std::vector<std::string>& argv, const fs::path& out,
+                         const fs::path& scratch) {
   // A complete reference run, moved aside.
   const auto t0 = Clock::now();
   const CliResult ref_run = RunCli(argv, scratch / "log_ref");
@@ -234,7 +245,8 @@ void KillAtSeveralPoints(const std::vector<std::string>& argv, const fs::path& o
   for (std::size_t i = 0; i < kills.size(); ++i) {
     SCOPED_TRACE("kill " + std::to_string(i));
     fs::remove_all(out);
-    if (RunAndKill(argv, out, scratch / ("log_" + std::to_string(i)), kills[i], reference)) ++killed;
+    if (RunAndKill(argv, out, scratch / ("log_" + std::to_string(i)), kills[i], reference))
+      ++killed;
     ExpectOnlyCompleteFiles(out, ref);
   }
   EXPECT_GT(killed, 0) << "every run finished before it could be killed";
@@ -248,10 +260,26 @@ void KillAtSeveralPoints(const std::vector<std::string>& argv, const fs::path& o
   EXPECT_EQ(finals, FilesUnder(ref));
 }
 
-std::vector<std::string> CalibrateArgs(const fs::path& cli, const fs::path& run, const fs::path& out) {
-  return {cli.string(), "--folder", run.string(), "--format", "xjtu", "--bearing", "uer204", "--rpm", "2250",
-          "--load", "11000", "--fault", "outer", "--out", (out / "cal.json").string(), "--report",
-          (out / "report").string(), "--quiet"};
+std::vector<std::string> CalibrateArgs(const fs::path& cli, const fs::path& run,
+                                       const fs::path& out) {
+  return {cli.string(),
+          "--folder",
+          run.string(),
+          "--format",
+          "xjtu",
+          "--bearing",
+          "uer204",
+          "--rpm",
+          "2250",
+          "--load",
+          "11000",
+          "--fault",
+          "outer",
+          "--out",
+          (out / "cal.json").string(),
+          "--report",
+          (out / "report").string(),
+          "--quiet"};
 }
 
 TEST(CrashSafeClis, CalibrateKilledPartwayLeavesNoPartialOutput) {
@@ -266,7 +294,8 @@ TEST(CrashSafeClis, CalibrateKilledPartwayLeavesNoPartialOutput) {
 TEST(CrashSafeClis, GenerateKilledPartwayLeavesNoPartialOutput) {
   const fs::path calibrate = CliPath("calibrate"), generate = CliPath("generate");
   if (calibrate.empty() || generate.empty())
-    GTEST_SKIP() << "the 'calibrate' and 'generate' CLIs are not both built yet (looked in BT_BIN_DIR)";
+    GTEST_SKIP()
+        << "the 'calibrate' and 'generate' CLIs are not both built yet (looked in BT_BIN_DIR)";
   TempDir tmp;
   const fs::path run = tmp / "in/37.5Hz11kN/Bearing2_5";
   WriteDegradingRun(run, 24, 8192);

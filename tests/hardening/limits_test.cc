@@ -72,8 +72,10 @@ TEST(Limits, OverlongLineIsRefusedWithItsLineNumber) {
   TempDir tmp;
   for (const auto& [format, name, prefix] :
        {std::tuple{Format::kXjtu, "35Hz12kN/Bearing1_1/1.csv", XjtuRows(2)},
-        std::tuple{Format::kFemto, "Bearing1_1/acc_00001.csv", std::string("9,39,39,65664,0.1,0.2\n")},
-        std::tuple{Format::kIms, "2nd_test/2004.02.12.10.32.39", std::string("0.1\t0.2\t0.3\t0.4\n")}}) {
+        std::tuple{Format::kFemto, "Bearing1_1/acc_00001.csv",
+                   std::string("9,39,39,65664,0.1,0.2\n")},
+        std::tuple{Format::kIms, "2nd_test/2004.02.12.10.32.39",
+                   std::string("0.1\t0.2\t0.3\t0.4\n")}}) {
     const fs::path f = tmp / name;
     WriteBytes(f, prefix + std::string(4u << 20, format == Format::kIms ? '\t' : ',') + "\n");
     const Format fmt = format;  // clang 14 cannot capture a structured binding.
@@ -115,7 +117,8 @@ TEST(Limits, MatHeaderWithAbsurdDimensionsIsRefused) {
   EXPECT_NE(msg.find(f.string()), std::string::npos) << msg;
   EXPECT_NE(msg.find("'X105_DE_time' declares 2147483647x1"), std::string::npos) << msg;
   // Dimensions whose product overflows 64 bits.
-  WriteBytes(f, Mat5Header() + Mat5Double("X105_DE_time", {0x7fffffff, 0x7fffffff, 0x7fffffff}, {0.5}));
+  WriteBytes(
+      f, Mat5Header() + Mat5Double("X105_DE_time", {0x7fffffff, 0x7fffffff, 0x7fffffff}, {0.5}));
   msg = DataErrorOf([&] { bt::ingest::ReadRecording(f, Format::kCwru); });
   EXPECT_NE(msg.find("X105_DE_time"), std::string::npos) << msg;
   // Negative dimensions.
@@ -130,10 +133,12 @@ TEST(Limits, MatHeaderWithAbsurdDimensionsIsRefused) {
     PutLe32(&tag, 553648128);
     WriteBytes(f, Mat5Header() + Mat5Matrix(4, {1, 0}, "X105_DE_time", tag));
     msg = DataErrorOf([&] { bt::ingest::ReadRecording(f, Format::kCwru); });
-    EXPECT_NE(msg.find("'X105_DE_time' has a data element that does not fit"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("'X105_DE_time' has a data element that does not fit"), std::string::npos)
+        << msg;
   }
   // Data stored as miCOMPRESSED inside a variable (fuzz_cwru_mat: matio then allocated 1.5 TB).
-  WriteBytes(f, Mat5Header() + Mat5Matrix(kMxDouble, {0x7fffffff, 1}, "X105_DE_time", Mat5Element(15, "")));
+  WriteBytes(f, Mat5Header() +
+                    Mat5Matrix(kMxDouble, {0x7fffffff, 1}, "X105_DE_time", Mat5Element(15, "")));
   msg = DataErrorOf([&] { bt::ingest::ReadRecording(f, Format::kCwru); });
   EXPECT_NE(msg.find("unknown MAT type 15"), std::string::npos) << msg;
   // A sparse array whose nzmax exceeds the file.
@@ -141,7 +146,8 @@ TEST(Limits, MatHeaderWithAbsurdDimensionsIsRefused) {
     std::string flags;
     PutLe32(&flags, 5);  // mxSPARSE
     PutLe32(&flags, 0x40000000);
-    const std::string content = Mat5Element(kMat5Uint32, flags) + Mat5Element(kMat5Int32, Mat5Int32s({4, 4})) +
+    const std::string content = Mat5Element(kMat5Uint32, flags) +
+                                Mat5Element(kMat5Int32, Mat5Int32s({4, 4})) +
                                 Mat5Element(kMat5Int8, "X105_DE_time");
     WriteBytes(f, Mat5Header() + Mat5Element(kMat5Matrix, content));
     msg = DataErrorOf([&] { bt::ingest::ReadRecording(f, Format::kCwru); });
@@ -194,7 +200,9 @@ TEST(Limits, MatStructureCheckAcceptsValidFiles) {
     EXPECT_EQ(r.num_samples(), 300u);
   }
   mt::WritePaderborn(tmp / "p/N15_M07_F10_KA01_1.mat", mt::PaderbornChannels(256));
-  EXPECT_EQ(bt::ingest::ReadRecording(tmp / "p/N15_M07_F10_KA01_1.mat", Format::kPaderborn).num_samples(), 256u);
+  EXPECT_EQ(
+      bt::ingest::ReadRecording(tmp / "p/N15_M07_F10_KA01_1.mat", Format::kPaderborn).num_samples(),
+      256u);
 }
 
 }  // namespace

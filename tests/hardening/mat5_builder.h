@@ -30,8 +30,9 @@ inline std::string Mat5Int32s(const std::vector<std::int32_t>& v) {
 }
 
 /// The 128-byte header: text, 8-byte subsystem offset, version, endian indicator "IM".
-inline std::string Mat5Header(const std::string& text = "MATLAB 5.0 MAT-file, written by a bearingtwin test",
-                              std::uint16_t version = 0x0100) {
+inline std::string Mat5Header(
+    const std::string& text = "MATLAB 5.0 MAT-file, written by a bearingtwin test",
+    std::uint16_t version = 0x0100) {
   std::string h = text.substr(0, 116);
   h.resize(116, ' ');
   h.append(8, '\0');
@@ -41,16 +42,18 @@ inline std::string Mat5Header(const std::string& text = "MATLAB 5.0 MAT-file, wr
   return h;
 }
 
-constexpr std::uint32_t kMat5Int8 = 1, kMat5Int32 = 5, kMat5Uint32 = 6, kMat5Double = 9, kMat5Matrix = 14;
+constexpr std::uint32_t kMat5Int8 = 1, kMat5Int32 = 5, kMat5Uint32 = 6, kMat5Double = 9,
+                        kMat5Matrix = 14;
 constexpr std::uint8_t kMxStruct = 2, kMxDouble = 6;
 
 /// A miMATRIX element: array flags (class), dimensions, name, then `body` (data or fields).
-inline std::string Mat5Matrix(std::uint8_t mx_class, const std::vector<std::int32_t>& dims, const std::string& name,
-                              const std::string& body) {
+inline std::string Mat5Matrix(std::uint8_t mx_class, const std::vector<std::int32_t>& dims,
+                              const std::string& name, const std::string& body) {
   std::string flags;
   PutLe32(&flags, mx_class);
   PutLe32(&flags, 0);
-  const std::string content = Mat5Element(kMat5Uint32, flags) + Mat5Element(kMat5Int32, Mat5Int32s(dims)) +
+  const std::string content = Mat5Element(kMat5Uint32, flags) +
+                              Mat5Element(kMat5Int32, Mat5Int32s(dims)) +
                               Mat5Element(kMat5Int8, name) + body;
   return Mat5Element(kMat5Matrix, content);
 }
@@ -65,7 +68,8 @@ inline std::string Mat5Double(const std::string& name, const std::vector<std::in
 /// A struct array with the given field names (each at most 31 characters) and elements
 /// (nelems x nfields miMATRIX elements, field-major within each element).
 inline std::string Mat5Struct(const std::string& name, const std::vector<std::int32_t>& dims,
-                              const std::vector<std::string>& fields, const std::vector<std::string>& elements) {
+                              const std::vector<std::string>& fields,
+                              const std::vector<std::string>& elements) {
   constexpr std::int32_t kLen = 32;
   std::string names;
   for (const auto& f : fields) {
@@ -85,9 +89,10 @@ inline std::string Mat5Struct(const std::string& name, const std::vector<std::in
 /// A MATLAB 7.3 file as MATLAB writes it: a 128-byte text header (version 0x0200), then the
 /// HDF5 superblock signature at offset 512.
 inline std::string Mat73File() {
-  std::string f = Mat5Header("MATLAB 7.3 MAT-file, Platform: GLNXA64, Created on: Mon Jan  1 00:00:00 2024 "
-                             "HDF5 schema 1.00 .",
-                             0x0200);
+  std::string f = Mat5Header(
+      "MATLAB 7.3 MAT-file, Platform: GLNXA64, Created on: Mon Jan  1 00:00:00 2024 "
+      "HDF5 schema 1.00 .",
+      0x0200);
   f.resize(512, '\0');
   f += std::string("\x89HDF\r\n\x1a\n", 8);
   f.append(88, '\0');

@@ -77,7 +77,8 @@ TEST(IdentifyStructureTest, TwinRecordWithAKnownResonance) {
     twin::TwinParameters p = twin::DefaultTwinParameters(c.bearing);
     p.structure.resonator_frequency_hz = c.resonator_hz;
     p.defect.location = c.location;
-    p.defect.width_m = 0.2e-3;  // Impulsive: a wide spall's smooth ramps put spectral zeros in band.
+    p.defect.width_m =
+        0.2e-3;  // Impulsive: a wide spall's smooth ramps put spectral zeros in band.
     p.noise.gaussian_std_g = 0.01;
     twin::SimOptions so;
     so.fs_hz = c.fs;
@@ -86,7 +87,8 @@ TEST(IdentifyStructureTest, TwinRecordWithAKnownResonance) {
     so.seed = 7;
     const ingest::Recording rec = twin::Simulate(p, so);
     const auto& x = rec.channels[rec.ChannelIndex("vertical")].samples;
-    const signal::FaultFrequencies ff = signal::ComputeFaultFrequencies(p.geometry, p.operating.shaft_speed_hz);
+    const signal::FaultFrequencies ff =
+        signal::ComputeFaultFrequencies(p.geometry, p.operating.shaft_speed_hz);
     const double line = c.location == twin::DefectLocation::kOuterRace ? ff.bpfo_hz : ff.bpfi_hz;
     StructureOptions o;
     o.line_spacing_hz = line;
@@ -94,7 +96,9 @@ TEST(IdentifyStructureTest, TwinRecordWithAKnownResonance) {
     const IdentifiedStructure s = IdentifyStructure(x, c.fs, o);
     twin::TwinParameters q = twin::DefaultTwinParameters(c.bearing);
     ApplyStructure(s, &q);
-    std::printf("%s fs %g: resonator %g -> mode %g zeta %g -> resonator %g zeta %g\n", c.bearing, c.fs, c.resonator_hz, s.resonance_hz, s.damping_ratio, q.structure.resonator_frequency_hz, q.structure.resonator_damping_ratio);
+    std::printf("%s fs %g: resonator %g -> mode %g zeta %g -> resonator %g zeta %g\n", c.bearing,
+                c.fs, c.resonator_hz, s.resonance_hz, s.damping_ratio,
+                q.structure.resonator_frequency_hz, q.structure.resonator_damping_ratio);
     EXPECT_NEAR(q.structure.resonator_frequency_hz, c.resonator_hz, 0.03 * c.resonator_hz)
         << c.bearing << " at " << c.fs << " Hz; measured mode " << s.resonance_hz << " Hz";
     EXPECT_GT(q.structure.resonator_damping_ratio, 0.5 * p.structure.resonator_damping_ratio);
@@ -107,7 +111,8 @@ TEST(IdentifyStructureTest, TwinRecordWithAKnownResonance) {
 TEST(IdentifyStructureTest, BandGainOfAScaledRecord) {
   const double fs = 12000;
   const std::vector<double> clean = RingingTrain(fs, 1.0, 90, 3500, 0.05, 0.0, 1);
-  const std::vector<double> noise = RingingTrain(fs, 1.0, 1e-9, 3500, 0.05, 0.02, 2);  // Noise only.
+  const std::vector<double> noise =
+      RingingTrain(fs, 1.0, 1e-9, 3500, 0.05, 0.02, 2);  // Noise only.
   std::vector<double> measured(clean.size());
   for (std::size_t i = 0; i < clean.size(); ++i) measured[i] = 2.5 * clean[i] + noise[i];
   EXPECT_NEAR(MatchBandGain(clean, measured, fs, 3000, 4000, 0.02), 2.5, 0.05 * 2.5);

@@ -12,10 +12,12 @@ namespace {
 
 // BPFO and BPFI per shaft revolution, n/2·(1 ∓ d/D·cos φ) (physics.md §1.1).
 double BpfoOrder(const BearingGeometry& g) {
-  return g.num_balls / 2.0 * (1 - g.ball_diameter_m / g.pitch_diameter_m * std::cos(g.contact_angle_rad));
+  return g.num_balls / 2.0 *
+         (1 - g.ball_diameter_m / g.pitch_diameter_m * std::cos(g.contact_angle_rad));
 }
 double BpfiOrder(const BearingGeometry& g) {
-  return g.num_balls / 2.0 * (1 + g.ball_diameter_m / g.pitch_diameter_m * std::cos(g.contact_angle_rad));
+  return g.num_balls / 2.0 *
+         (1 + g.ball_diameter_m / g.pitch_diameter_m * std::cos(g.contact_angle_rad));
 }
 
 // Declared first: the catalog must load when the working folder is not the checkout.
@@ -46,7 +48,7 @@ TEST(Catalog, CwruGeometriesReproducePublishedMultipliers) {
 }
 
 TEST(Catalog, OtherGeometries) {
-  EXPECT_NEAR(BpfoOrder(CatalogBearing("6203")), 3.0543, 1e-4);      // physics.md §6 table.
+  EXPECT_NEAR(BpfoOrder(CatalogBearing("6203")), 3.0543, 1e-4);  // physics.md §6 table.
   EXPECT_NEAR(BpfoOrder(CatalogBearing("6203-mtk")), 3.0706, 1e-4);
   const auto& za = CatalogBearing("za2115");
   EXPECT_NEAR(za.contact_angle_rad * 180 / M_PI, 15.17, 1e-12);
@@ -92,7 +94,8 @@ TEST(Catalog, XjtuFileCountsMatchLifetimes) {
     total += run.expected_snapshots;
     EXPECT_GT(run.expected_snapshots, 0) << id;
   }
-  EXPECT_EQ(total, 123 + 161 + 158 + 122 + 52 + 491 + 161 + 533 + 42 + 339 + 2538 + 2496 + 371 + 1515 + 114);
+  EXPECT_EQ(total, 123 + 161 + 158 + 122 + 52 + 491 + 161 + 533 + 42 + 339 + 2538 + 2496 + 371 +
+                       1515 + 114);
   EXPECT_EQ(ResolveRun("xjtu", "1_4", "/d").failed_element, FaultType::kCage);
   EXPECT_EQ(ResolveRun("xjtu", "3_2", "/d").failed_element, FaultType::kCombined);
   EXPECT_EQ(ResolveRun("xjtu", "2_1", "/d").failed_element, FaultType::kInnerRace);
@@ -120,15 +123,22 @@ TEST(Catalog, FemtoAndImsRuns) {
 
 TEST(Catalog, UnknownRunsAndDatasetsListValidOnes) {
   auto message = [](const std::function<void()>& f) {
-    try { f(); } catch (const ConfigError& e) { return std::string(e.what()); }
+    try {
+      f();
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
     return std::string("no ConfigError");
   };
   EXPECT_NE(message([] { ResolveRun("xjtu", "2_6", "/d"); }).find("2_5"), std::string::npos);
-  EXPECT_NE(message([] { ResolveRun("femto", "Bearing9_9", "/d"); }).find("1_2"), std::string::npos);
+  EXPECT_NE(message([] { ResolveRun("femto", "Bearing9_9", "/d"); }).find("1_2"),
+            std::string::npos);
   EXPECT_NE(message([] { ResolveRun("nasa", "1", "/d"); }).find("xjtu"), std::string::npos);
-  EXPECT_NE(message([] { ResolveRun("cwru", "1", "/d"); }).find("ResolveRecord"), std::string::npos);
+  EXPECT_NE(message([] { ResolveRun("cwru", "1", "/d"); }).find("ResolveRecord"),
+            std::string::npos);
   EXPECT_NE(message([] { ResolveRecord("cwru", "101", "/d"); }).find("130"), std::string::npos);
-  EXPECT_NE(message([] { ResolveRecord("paderborn", "N15_M07_F10_KX99_1", "/d"); }).find("KA01"), std::string::npos);
+  EXPECT_NE(message([] { ResolveRecord("paderborn", "N15_M07_F10_KX99_1", "/d"); }).find("KA01"),
+            std::string::npos);
 }
 
 TEST(Catalog, CwruRecords) {
@@ -168,9 +178,10 @@ TEST(Catalog, PaderbornRecords) {
 TEST(Catalog, MissingDataNamesPathsAndSource) {
   testing::TempDir root;
   const RunSpec run = ResolveRun("xjtu", "2_5", root.path());
-  testing::ExpectDataError([&] { RequireRunData(run); },
-                           {(root.path() / "XJTU-SY/37.5Hz11kN/Bearing2_5").string(),
-                            (root.path() / "xjtu-sy-excerpt/37.5Hz11kN/Bearing2_5").string(), "Xi'an Jiaotong"});
+  testing::ExpectDataError(
+      [&] { RequireRunData(run); },
+      {(root.path() / "XJTU-SY/37.5Hz11kN/Bearing2_5").string(),
+       (root.path() / "xjtu-sy-excerpt/37.5Hz11kN/Bearing2_5").string(), "Xi'an Jiaotong"});
   const RecordSpec rec = ResolveRecord("cwru", "105", root.path());
   testing::ExpectDataError([&] { RequireRecordData(rec); },
                            {(root.path() / "cwru/105.mat").string(), "engineering.case.edu"});

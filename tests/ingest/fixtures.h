@@ -47,13 +47,15 @@ inline double Rms(const std::vector<double>& v) {
 }
 
 /// Expects `fn` to throw bt::DataError whose message contains every string in `parts`.
-inline void ExpectDataError(const std::function<void()>& fn, std::initializer_list<std::string> parts) {
+inline void ExpectDataError(const std::function<void()>& fn,
+                            std::initializer_list<std::string> parts) {
   try {
     fn();
     ADD_FAILURE() << "expected DataError containing '" << *parts.begin() << "', nothing thrown";
   } catch (const DataError& e) {
     const std::string what = e.what();
-    for (const auto& p : parts) EXPECT_NE(what.find(p), std::string::npos) << "message: " << what << "\nmissing: " << p;
+    for (const auto& p : parts)
+      EXPECT_NE(what.find(p), std::string::npos) << "message: " << what << "\nmissing: " << p;
   } catch (const std::exception& e) {
     ADD_FAILURE() << "expected DataError, got another exception: " << e.what();
   }

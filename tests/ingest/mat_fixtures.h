@@ -12,7 +12,11 @@
 
 namespace bt::ingest::testing {
 
-struct MatCloser { void operator()(mat_t* m) const { if (m) Mat_Close(m); } };
+struct MatCloser {
+  void operator()(mat_t* m) const {
+    if (m) Mat_Close(m);
+  }
+};
 using MatPtr = std::unique_ptr<mat_t, MatCloser>;
 
 inline MatPtr CreateMat(const std::filesystem::path& path) {
@@ -21,15 +25,17 @@ inline MatPtr CreateMat(const std::filesystem::path& path) {
 }
 
 /// A double array of shape rows × cols (column-major data); the caller frees or hands it on.
-inline matvar_t* DoubleVar(const std::string& name, const std::vector<double>& data, std::size_t rows,
-                           std::size_t cols) {
+inline matvar_t* DoubleVar(const std::string& name, const std::vector<double>& data,
+                           std::size_t rows, std::size_t cols) {
   std::size_t dims[2] = {rows, cols};
-  return Mat_VarCreate(name.c_str(), MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, const_cast<double*>(data.data()), 0);
+  return Mat_VarCreate(name.c_str(), MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims,
+                       const_cast<double*>(data.data()), 0);
 }
 
 inline matvar_t* CharVar(const std::string& name, const std::string& text) {
   std::size_t dims[2] = {1, text.size()};
-  return Mat_VarCreate(name.c_str(), MAT_C_CHAR, MAT_T_UINT8, 2, dims, const_cast<char*>(text.data()), 0);
+  return Mat_VarCreate(name.c_str(), MAT_C_CHAR, MAT_T_UINT8, 2, dims,
+                       const_cast<char*>(text.data()), 0);
 }
 
 inline void WriteVar(mat_t* mat, matvar_t* var) {
@@ -50,7 +56,8 @@ struct PaderbornChannel {
 
 /// Writes `stem` = struct {Info, X, Y, Description} with Y a 1×N struct array
 /// {Name, Type, Data, Unit, Raster}, the layout of physics.md §6.
-inline void WritePaderborn(const std::filesystem::path& path, const std::vector<PaderbornChannel>& y,
+inline void WritePaderborn(const std::filesystem::path& path,
+                           const std::vector<PaderbornChannel>& y,
                            const std::string& stem_override = "") {
   auto mat = CreateMat(path);
   const std::string stem = stem_override.empty() ? path.stem().string() : stem_override;
@@ -95,7 +102,8 @@ inline void WritePaderborn(const std::filesystem::path& path, const std::vector<
 inline std::vector<PaderbornChannel> PaderbornChannels(std::size_t n64k) {
   auto ramp = [](std::size_t n, double a, double b) {
     std::vector<double> v(n);
-    for (std::size_t i = 0; i < n; ++i) v[i] = a + b * std::sin(0.01 * static_cast<double>(i) * (1 + a));
+    for (std::size_t i = 0; i < n; ++i)
+      v[i] = a + b * std::sin(0.01 * static_cast<double>(i) * (1 + a));
     return v;
   };
   const std::size_t n4k = n64k / 16;

@@ -57,7 +57,7 @@ TEST(CwruReader, PrefersFileNumberAndFallsBackToNominalRpm) {
   ASSERT_EQ(r.channels.size(), 2u);
   EXPECT_EQ(r.channels[0].samples, own);
   EXPECT_DOUBLE_EQ(r.condition.shaft_speed_hz, 1750.0 / 60.0);  // 2 hp nominal.
-  EXPECT_EQ(r.sample_rate_hz, 48000);                          // Normal baselines are 48 kHz.
+  EXPECT_EQ(r.sample_rate_hz, 48000);                           // Normal baselines are 48 kHz.
   EXPECT_EQ(r.fault, FaultType::kNone);
   ASSERT_EQ(r.warnings.size(), 1u);
   EXPECT_NE(r.warnings[0].find("X099RPM"), std::string::npos);

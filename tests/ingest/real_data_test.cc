@@ -16,9 +16,9 @@ using testing::Rms;
 
 fs::path Root() { return ResolveDataRoot().value_or(fs::path("/nonexistent-data-root")); }
 
-#define REQUIRE_PATH(p)                                                   \
-  do {                                                                    \
-    if (!fs::exists(p)) GTEST_SKIP() << "real data not found: " << (p);   \
+#define REQUIRE_PATH(p)                                                 \
+  do {                                                                  \
+    if (!fs::exists(p)) GTEST_SKIP() << "real data not found: " << (p); \
   } while (0)
 
 // Pearson kurtosis E[(x−μ)^4]/σ^4.
@@ -43,8 +43,9 @@ TEST(RealXjtu, Bearing2_5ExcerptLoadsAndDegrades) {
   const auto reader = MakeReader(Format::kXjtu);
   const auto refs = reader->ListRun(run.folder);
   // xjtu-sy-excerpt/SOURCES.md: these 32 snapshot numbers.
-  const std::vector<long> expected = {1, 11, 22, 33, 44, 55, 66, 77, 88, 99, 110, 120, 131, 142, 153, 164,
-                                      175, 186, 197, 208, 219, 229, 240, 251, 262, 273, 284, 295, 306, 317, 328, 339};
+  const std::vector<long> expected = {1,   11,  22,  33,  44,  55,  66,  77,  88,  99,  110,
+                                      120, 131, 142, 153, 164, 175, 186, 197, 208, 219, 229,
+                                      240, 251, 262, 273, 284, 295, 306, 317, 328, 339};
   std::vector<long> got;
   for (const auto& r : refs) got.push_back(r.index);
   ASSERT_EQ(got, expected);
@@ -121,7 +122,8 @@ TEST(RealCwru, EveryRecordMatchesSources) {
     EXPECT_EQ(r.channels.size(), (no == 97 || no == 174) ? 2u : 3u) << no;  // No BA in 97, 174.
     EXPECT_EQ(r.warnings.size(), no == 174 ? 1u : 0u) << no;
   }
-  if (seen == 0) GTEST_SKIP() << "real data not found: " << ResolveRecord("cwru", "105", Root()).file;
+  if (seen == 0)
+    GTEST_SKIP() << "real data not found: " << ResolveRecord("cwru", "105", Root()).file;
 }
 
 TEST(RealCwru, Record174ResolvesToX173) {
@@ -136,13 +138,15 @@ TEST(RealCwru, Record174ResolvesToX173) {
 
 // physics.md §3.1: Pearson kurtosis of X<nnn>_DE_time computed with scipy.
 TEST(RealCwru, DeKurtosisMatchesScipy) {
-  const std::map<int, double> kurtosis = {{106, 5.542}, {170, 22.084}, {186, 8.837}, {198, 2.940}, {235, 21.971}};
+  const std::map<int, double> kurtosis = {
+      {106, 5.542}, {170, 22.084}, {186, 8.837}, {198, 2.940}, {235, 21.971}};
   for (const auto& [no, k] : kurtosis) {
     const RecordSpec spec = ResolveRecord("cwru", std::to_string(no), Root());
     REQUIRE_PATH(spec.file);
     ReadOptions o;
     o.channel = "DE";
-    EXPECT_NEAR(Kurtosis(ReadRecording(spec.file, Format::kCwru, o).channels[0].samples), k, 0.0005) << no;
+    EXPECT_NEAR(Kurtosis(ReadRecording(spec.file, Format::kCwru, o).channels[0].samples), k, 0.0005)
+        << no;
   }
 }
 

@@ -1,8 +1,8 @@
 // XJTU-SY, FEMTO and IMS readers on files written here in the documented layouts.
 #include <cstdio>
 
-#include "ingest/read_recording.h"
 #include "ingest/fixtures.h"
+#include "ingest/read_recording.h"
 
 namespace bt::ingest {
 namespace {
@@ -71,13 +71,15 @@ TEST(XjtuReader, OptionsSelectChannelAndRate) {
   EXPECT_EQ(r.channels[0].samples, v);
   EXPECT_EQ(r.sample_rate_hz, 1000);
   o.channel = "axial";
-  testing::ExpectDataError([&] { ReadRecording(dir / "3.csv", Format::kXjtu, o); }, {"3.csv", "axial"});
+  testing::ExpectDataError([&] { ReadRecording(dir / "3.csv", Format::kXjtu, o); },
+                           {"3.csv", "axial"});
 }
 
 // Snapshots are ordered numerically (2 before 10), gaps stay gaps, other files are ignored.
 TEST(XjtuReader, ListRunOrdersNumerically) {
   TempDir dir;
-  for (int n : {10, 2, 1}) WriteText(dir / (std::to_string(n) + ".csv"), XjtuText({1.0}, {2.0}, "\n"));
+  for (int n : {10, 2, 1})
+    WriteText(dir / (std::to_string(n) + ".csv"), XjtuText({1.0}, {2.0}, "\n"));
   WriteText(dir / "notes.txt", "x");
   const auto refs = MakeReader(Format::kXjtu)->ListRun(dir.path());
   ASSERT_EQ(refs.size(), 3u);
@@ -91,7 +93,8 @@ TEST(XjtuReader, ListRunOrdersNumerically) {
 // ForEachSnapshot visits every snapshot once, in order, with run-relative time.
 TEST(ForEachSnapshot, VisitsInOrderWithRunTime) {
   TempDir dir;
-  for (int n : {4, 1, 2}) WriteText(dir / (std::to_string(n) + ".csv"), XjtuText({double(n)}, {-double(n)}, "\n"));
+  for (int n : {4, 1, 2})
+    WriteText(dir / (std::to_string(n) + ".csv"), XjtuText({double(n)}, {-double(n)}, "\n"));
   std::vector<long> seen;
   ForEachSnapshot(dir.path(), Format::kXjtu, {}, [&](const SnapshotRef& ref, Recording&& r) {
     seen.push_back(ref.index);
@@ -102,8 +105,8 @@ TEST(ForEachSnapshot, VisitsInOrderWithRunTime) {
 }
 
 std::string FemtoRow(int h, int m, int s, const char* us, double a, double b, char sep) {
-  return std::to_string(h) + sep + std::to_string(m) + sep + std::to_string(s) + sep + us + sep + Num(a) + sep +
-         Num(b) + "\n";
+  return std::to_string(h) + sep + std::to_string(m) + sep + std::to_string(s) + sep + us + sep +
+         Num(a) + sep + Num(b) + "\n";
 }
 
 // FEMTO: 6 columns, ',' or ';', optional BOM; the clock gives the time and a run across
@@ -112,12 +115,18 @@ TEST(FemtoReader, ReadsColumnsAndWrapsMidnight) {
   TempDir dir;
   const auto run = dir / "Bearing1_3";
   const auto h = Samples(20, 7), v = Samples(20, 8);
-  struct Snap { int hour, minute, second; char sep; const char* prefix; };
-  const Snap snaps[] = {{23, 59, 45, ',', ""}, {23, 59, 55, ';', ""}, {0, 0, 5, ',', "\xEF\xBB\xBF"}};
+  struct Snap {
+    int hour, minute, second;
+    char sep;
+    const char* prefix;
+  };
+  const Snap snaps[] = {
+      {23, 59, 45, ',', ""}, {23, 59, 55, ';', ""}, {0, 0, 5, ',', "\xEF\xBB\xBF"}};
   for (int k = 0; k < 3; ++k) {
     std::string text = snaps[k].prefix;
     for (std::size_t i = 0; i < h.size(); ++i)
-      text += FemtoRow(snaps[k].hour, snaps[k].minute, snaps[k].second, "1.9691e+05", h[i], v[i], snaps[k].sep);
+      text += FemtoRow(snaps[k].hour, snaps[k].minute, snaps[k].second, "1.9691e+05", h[i], v[i],
+                       snaps[k].sep);
     char name[32];
     std::snprintf(name, sizeof name, "acc_%05d.csv", k + 1);
     WriteText(run / name, text);
@@ -140,7 +149,8 @@ TEST(FemtoReader, ReadsColumnsAndWrapsMidnight) {
   EXPECT_EQ(first.bearing.id, "femto");
 }
 
-std::string ImsText(std::size_t rows, std::size_t cols, unsigned seed, std::vector<std::vector<double>>* out) {
+std::string ImsText(std::size_t rows, std::size_t cols, unsigned seed,
+                    std::vector<std::vector<double>>* out) {
   out->assign(cols, {});
   std::string s;
   for (std::size_t c = 0; c < cols; ++c) (*out)[c] = Samples(rows, seed + c, 0.1);

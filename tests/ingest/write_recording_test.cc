@@ -54,7 +54,8 @@ TEST(WriteRecording, ImsRoundTripIsExact) {
   TempDir dir;
   Recording r;
   r.sample_rate_hz = 20000;
-  for (int c = 0; c < 4; ++c) r.channels.push_back({"ch" + std::to_string(c + 1), "g", Samples(300, 20 + c)});
+  for (int c = 0; c < 4; ++c)
+    r.channels.push_back({"ch" + std::to_string(c + 1), "g", Samples(300, 20 + c)});
   WriteRecording(dir / "2004.02.12.10.32.39", r, Format::kIms);
   const Recording back = ReadRecording(dir / "2004.02.12.10.32.39", Format::kIms);
   ASSERT_EQ(back.channels.size(), 4u);
@@ -77,18 +78,22 @@ TEST(WriteRecording, CwruRoundTripIsExact) {
   WriteRecording(dir / "twin.mat", r, Format::kCwru);
   ReadOptions o;
   o.sample_rate_hz = 12000;
-  EXPECT_EQ(ReadRecording(dir / "twin.mat", Format::kCwru, o).channels[1].samples, r.channels[1].samples);
+  EXPECT_EQ(ReadRecording(dir / "twin.mat", Format::kCwru, o).channels[1].samples,
+            r.channels[1].samples);
 }
 
 TEST(WriteRecording, RejectsRecordingsThatDoNotFit) {
   TempDir dir;
   const Recording r = TwoChannels("x", "y", 10);
-  testing::ExpectDataError([&] { WriteRecording(dir / "1.csv", r, Format::kXjtu); }, {"horizontal"});
-  testing::ExpectDataError([&] { WriteRecording(dir / "1.mat", r, Format::kCwru); }, {"'x'", "DE, FE, BA"});
+  testing::ExpectDataError([&] { WriteRecording(dir / "1.csv", r, Format::kXjtu); },
+                           {"horizontal"});
+  testing::ExpectDataError([&] { WriteRecording(dir / "1.mat", r, Format::kCwru); },
+                           {"'x'", "DE, FE, BA"});
   testing::ExpectDataError([&] { WriteRecording(dir / "f", r, Format::kIms); }, {"4 or 8"});
   Recording ragged = TwoChannels("horizontal", "vertical", 10);
   ragged.channels[1].samples.pop_back();
-  testing::ExpectDataError([&] { WriteRecording(dir / "2.csv", ragged, Format::kXjtu); }, {"vertical"});
+  testing::ExpectDataError([&] { WriteRecording(dir / "2.csv", ragged, Format::kXjtu); },
+                           {"vertical"});
   EXPECT_THROW(WriteRecording(dir / "p.mat", r, Format::kPaderborn), ConfigError);
   EXPECT_FALSE(std::filesystem::exists(dir / "1.csv"));  // Nothing half-written.
   EXPECT_FALSE(std::filesystem::exists(dir / "1.mat"));

@@ -25,7 +25,9 @@ namespace fs = std::filesystem;
 using bt::test_support::CliResult;
 using bt::test_support::Exec;
 
-fs::path FreshDir(const std::string& name) { return bt::test_support::FreshDir("bt_predcli_", name); }
+fs::path FreshDir(const std::string& name) {
+  return bt::test_support::FreshDir("bt_predcli_", name);
+}
 
 nlohmann::json ReadJson(const fs::path& p) {
   std::ifstream in(p);
@@ -46,7 +48,8 @@ fs::path WriteImsRun(const std::string& name, int healthy, int degrading, double
     const double t = k * kInterval, t_on = healthy * kInterval;
     const double r1 = t < t_on ? kR0 : step * kR0 * std::exp(rate * (t - t_on));
     char stamp[32];
-    std::snprintf(stamp, sizeof stamp, "2004.02.%02d.%02d.%02d.00", 12 + k / 144, (k / 6) % 24, (k % 6) * 10);
+    std::snprintf(stamp, sizeof stamp, "2004.02.%02d.%02d.%02d.00", 12 + k / 144, (k / 6) % 24,
+                  (k % 6) * 10);
     std::ofstream out(dir / stamp);
     for (int i = 0; i < 2048; ++i) {
       out << r1 * normal(rng);
@@ -58,7 +61,8 @@ fs::path WriteImsRun(const std::string& name, int healthy, int degrading, double
 }
 
 std::string ImsArgs(const fs::path& dir) {
-  return "predict --quiet --folder " + dir.string() + " --format ims --bearing za2115 --rpm 2000 --load 26690";
+  return "predict --quiet --folder " + dir.string() +
+         " --format ims --bearing za2115 --rpm 2000 --load 26690";
 }
 
 // The IMS fixture's failure time is known: RMS r(t) crosses D/CF, CF the crest factor of the
@@ -88,7 +92,8 @@ TEST(PredictCli, PriorFromACalibrationFile) {
   const fs::path prior = fs::path(BT_SOURCE_DIR) / "results" / "xjtu_2_5.json";
   const fs::path run = WriteImsRun("ims_prior", 20, 12);
   const fs::path out = FreshDir("ims_prior_out") / "p.json";
-  const CliResult r = Exec(ImsArgs(run) + " --threshold-g 4 --prior " + prior.string() + " --json " + out.string());
+  const CliResult r =
+      Exec(ImsArgs(run) + " --threshold-g 4 --prior " + prior.string() + " --json " + out.string());
   ASSERT_EQ(r.code, 0) << r.out;
   const auto j = ReadJson(out);
   ASSERT_TRUE(j["prior"].is_object());
@@ -105,19 +110,21 @@ TEST(PredictCli, PlateauGetsALabelledFleetEstimateOnlyWithAPrior) {
   const fs::path prior = fs::path(BT_SOURCE_DIR) / "results" / "xjtu_2_5.json";
   const fs::path run = WriteImsRun("ims_plateau", 20, 12, 0.0, 5.0);
   const fs::path dir = FreshDir("ims_plateau_out");
-  const CliResult alone = Exec(ImsArgs(run) + " --threshold-g 4 --json " + (dir / "a.json").string());
+  const CliResult alone =
+      Exec(ImsArgs(run) + " --threshold-g 4 --json " + (dir / "a.json").string());
   EXPECT_EQ(alone.code, 3) << alone.out;
   EXPECT_NE(alone.out.find("no degradation trend"), std::string::npos) << alone.out;
   EXPECT_FALSE(fs::exists(dir / "a.json"));
-  const CliResult r = Exec(ImsArgs(run) + " --threshold-g 4 --prior " + prior.string() + " --json " +
-                           (dir / "p.json").string());
+  const CliResult r = Exec(ImsArgs(run) + " --threshold-g 4 --prior " + prior.string() +
+                           " --json " + (dir / "p.json").string());
   ASSERT_EQ(r.code, 0) << r.out;
   const auto j = ReadJson(dir / "p.json");
   EXPECT_EQ(j["estimate"].get<std::string>(), "fleet_reliability");
   EXPECT_FALSE(j["law"]["usable"].get<bool>());
   EXPECT_NE(j["law"]["refusal"].get<std::string>().find("no degradation trend"), std::string::npos);
   const auto p = ReadJson(prior);
-  const double life = p["snapshots"].back()["time_s"].get<double>() - p["fpt"]["time_s"].get<double>();
+  const double life =
+      p["snapshots"].back()["time_s"].get<double>() - p["fpt"]["time_s"].get<double>();
   ASSERT_EQ(j["life_distribution"]["post_fpt_lives_s"].size(), 1u);
   EXPECT_DOUBLE_EQ(j["life_distribution"]["post_fpt_lives_s"][0].get<double>(), life);
   EXPECT_LE(j["lower95_s"].get<double>(), j["rul_s"].get<double>());
@@ -130,8 +137,8 @@ TEST(PredictCli, BadPriorFileIsNamedAndNothingIsWritten) {
   const fs::path prior = dir / "not_a_calibration.json";
   std::ofstream(prior) << "{\"hello\": 1}\n";
   const fs::path run = WriteImsRun("ims_bad_prior", 20, 12);
-  const CliResult r = Exec(ImsArgs(run) + " --threshold-g 4 --prior " + prior.string() + " --json " +
-                           (dir / "p.json").string());
+  const CliResult r = Exec(ImsArgs(run) + " --threshold-g 4 --prior " + prior.string() +
+                           " --json " + (dir / "p.json").string());
   EXPECT_EQ(r.code, 3) << r.out;
   EXPECT_NE(r.out.find(prior.string()), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(dir / "p.json"));
@@ -184,12 +191,14 @@ TEST(PredictCli, FemtoCatalogRunUsesTheRecordedTwentyGRule) {
     GTEST_SKIP() << "femto/Learning_set/Bearing1_2 not under the data root (docs/data.md; FEMTO-ST "
                     "IEEE PHM 2012 Prognostic Challenge data)";
   const fs::path dir = FreshDir("femto_out");
-  const CliResult r = Exec("predict --quiet --dataset femto 1_2 --data-root " + root->string() + " --json " +
-                           (dir / "p.json").string() + " --report " + (dir / "report").string());
+  const CliResult r =
+      Exec("predict --quiet --dataset femto 1_2 --data-root " + root->string() + " --json " +
+           (dir / "p.json").string() + " --report " + (dir / "report").string());
   ASSERT_EQ(r.code, 0) << r.out;
   const auto j = ReadJson(dir / "p.json");
   EXPECT_EQ(j["threshold"]["amplitude_g"].get<double>(), 20.0);
-  EXPECT_NEAR(j["threshold"]["rms_g"].get<double>() * j["threshold"]["crest_factor"].get<double>(), 20.0, 1e-9);
+  EXPECT_NEAR(j["threshold"]["rms_g"].get<double>() * j["threshold"]["crest_factor"].get<double>(),
+              20.0, 1e-9);
   EXPECT_LT(j["fpt_s"].get<double>(), j["t_prediction_s"].get<double>());
   EXPECT_EQ(j["provenance"]["inputs"].size(), 871u);
   EXPECT_TRUE(fs::exists(dir / "report" / "prediction.svg"));
@@ -203,9 +212,10 @@ TEST(PredictCli, XjtuExcerptThroughTheSamePath) {
   if (!root || !fs::exists(run))
     GTEST_SKIP() << "xjtu-sy-excerpt/37.5Hz11kN/Bearing2_5 not under the data root (docs/data.md)";
   const fs::path dir = FreshDir("xjtu_out");
-  const CliResult r = Exec("predict --quiet --folder " + run.string() +
-                           " --format xjtu --bearing uer204 --rpm 2250 --load 11000 --threshold-g 60 --json " +
-                           (dir / "p.json").string() + " --report " + (dir / "report").string());
+  const CliResult r =
+      Exec("predict --quiet --folder " + run.string() +
+           " --format xjtu --bearing uer204 --rpm 2250 --load 11000 --threshold-g 60 --json " +
+           (dir / "p.json").string() + " --report " + (dir / "report").string());
   if (r.code == 3) {  // A data verdict (e.g. no trend) is a valid outcome; it must say why.
     EXPECT_NE(r.out.find(run.string()), std::string::npos) << r.out;
     EXPECT_FALSE(fs::exists(dir / "p.json"));
@@ -213,8 +223,8 @@ TEST(PredictCli, XjtuExcerptThroughTheSamePath) {
   }
   ASSERT_EQ(r.code, 0) << r.out;
   const auto j = ReadJson(dir / "p.json");
-  for (const char* key : {"rul_s", "lower95_s", "upper95_s", "t_prediction_s", "fpt_s", "threshold", "law",
-                          "prior", "provenance"})
+  for (const char* key : {"rul_s", "lower95_s", "upper95_s", "t_prediction_s", "fpt_s", "threshold",
+                          "law", "prior", "provenance"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_GT(j["t_prediction_s"].get<double>(), j["fpt_s"].get<double>());
   EXPECT_GT(j["law"]["b_per_s"].get<double>(), 0.0);

@@ -126,7 +126,8 @@ std::vector<Cut> CutAndPredict(const FullRun& r, const std::vector<FleetRun>& fl
         EXPECT_EQ(p.estimate, kFleetReliabilityEstimate);
         EXPECT_NE(p.law_refusal.find("no degradation trend"), std::string::npos) << p.law_refusal;
         EXPECT_TRUE(!(p.rate_per_s > 0) || p.r_squared < fit::kMinDegradationRSquared);
-        EXPECT_NEAR(p.rul_s, ConditionalRemainingLife(p.life, p.t_prediction_s - p.fpt_s, 0.5), 1e-9);
+        EXPECT_NEAR(p.rul_s, ConditionalRemainingLife(p.life, p.t_prediction_s - p.fpt_s, 0.5),
+                    1e-9);
       }
       EXPECT_EQ(p.t_prediction_s, c.t_cut);
     } catch (const DataError& e) {
@@ -135,7 +136,8 @@ std::vector<Cut> CutAndPredict(const FullRun& r, const std::vector<FleetRun>& fl
       EXPECT_EQ(c.error.rfind(r.id + ":", 0), 0u) << c.error;
       EXPECT_TRUE(c.error.find("no degradation trend") != std::string::npos ||
                   c.error.find("healthy") != std::string::npos ||
-                  c.error.find("current level") != std::string::npos) << c.error;
+                  c.error.find("current level") != std::string::npos)
+          << c.error;
     }
     c.score = Phm2012Accuracy(c.truth, c.rul);
     cuts.push_back(c);
@@ -143,15 +145,18 @@ std::vector<Cut> CutAndPredict(const FullRun& r, const std::vector<FleetRun>& fl
   return cuts;
 }
 
-void PrintTable(const std::string& title, const std::vector<Cut>& cuts, double* score, double* cover) {
-  std::printf("\n%s\n| run | cut | t_cut [s] | true RUL [s] | predicted [s] | 95%% [s] | A | estimate |\n"
-              "|---|---|---|---|---|---|---|---|\n", title.c_str());
+void PrintTable(const std::string& title, const std::vector<Cut>& cuts, double* score,
+                double* cover) {
+  std::printf(
+      "\n%s\n| run | cut | t_cut [s] | true RUL [s] | predicted [s] | 95%% [s] | A | estimate |\n"
+      "|---|---|---|---|---|---|---|---|\n",
+      title.c_str());
   double sum = 0;
   int covered = 0;
   for (const auto& c : cuts) {
-    std::printf("| %s | %.0f%% | %.0f | %.0f | %.0f | [%.0f, %.0f] | %.3f | %s |%s\n", c.run.c_str(),
-                100 * c.fraction, c.t_cut, c.truth, c.rul, c.lower, c.upper, c.score, c.estimate.c_str(),
-                c.error.empty() ? "" : (" " + c.error.substr(0, 120)).c_str());
+    std::printf("| %s | %.0f%% | %.0f | %.0f | %.0f | [%.0f, %.0f] | %.3f | %s |%s\n",
+                c.run.c_str(), 100 * c.fraction, c.t_cut, c.truth, c.rul, c.lower, c.upper, c.score,
+                c.estimate.c_str(), c.error.empty() ? "" : (" " + c.error.substr(0, 120)).c_str());
     sum += c.score;
     covered += c.lower <= c.truth && c.truth <= c.upper ? 1 : 0;
   }
@@ -167,16 +172,16 @@ bool HaveData() {
   return true;
 }
 
-#define SKIP_WITHOUT_FEMTO()                                                                      \
-  if (!HaveData())                                                                                \
+#define SKIP_WITHOUT_FEMTO()                                                                       \
+  if (!HaveData())                                                                                 \
   GTEST_SKIP() << "FEMTO Learning_set Bearing1_2, 2_1, 3_1 not under the data root (docs/data.md;" \
                   " download: FEMTO-ST IEEE PHM 2012 Prognostic Challenge)"
 
 // The scoring rule itself, at points computed by hand from its definition.
 TEST(Phm2012Accuracy, MatchesTheChallengeDefinition) {
   EXPECT_DOUBLE_EQ(Phm2012Accuracy(100, 100), 1.0);
-  EXPECT_NEAR(Phm2012Accuracy(100, 105), 0.5, 1e-12);  // Er = −5: late by 5 %.
-  EXPECT_NEAR(Phm2012Accuracy(100, 80), 0.5, 1e-12);   // Er = +20: early by 20 %.
+  EXPECT_NEAR(Phm2012Accuracy(100, 105), 0.5, 1e-12);              // Er = −5: late by 5 %.
+  EXPECT_NEAR(Phm2012Accuracy(100, 80), 0.5, 1e-12);               // Er = +20: early by 20 %.
   EXPECT_LT(Phm2012Accuracy(100, 110), Phm2012Accuracy(100, 90));  // Late costs more.
   EXPECT_EQ(Phm2012Accuracy(100, INFINITY), 0.0);
 }
@@ -193,7 +198,8 @@ calibrate::FeatureTrend KnownTrend(int degrading, double b, double sigma_log, st
     s.time_s = 10.0 * k;
     s.file = "s" + std::to_string(k + 1);
     const double tau = 10.0 * (k - 40);
-    const double rms = k < 40 ? 0.1 * (1 + 0.01 * normal(rng)) : std::exp(b * tau + sigma_log * normal(rng));
+    const double rms =
+        k < 40 ? 0.1 * (1 + 0.01 * normal(rng)) : std::exp(b * tau + sigma_log * normal(rng));
     calibrate::ChannelFeatures c;
     c.channel = "x";
     c.rms_g = rms;
@@ -220,7 +226,8 @@ FleetRun KnownFleetRun(const std::string& name, double b) {
 // follows the data, and the interval narrows as the data add information.
 TEST(PriorTest, FewPointsFollowThePriorManyFollowTheData) {
   const double b_fleet = 1.0e-3, b_true = 2.0e-3;
-  const std::vector<FleetRun> fleet = {KnownFleetRun("r1", 0.95 * b_fleet), KnownFleetRun("r2", b_fleet),
+  const std::vector<FleetRun> fleet = {KnownFleetRun("r1", 0.95 * b_fleet),
+                                       KnownFleetRun("r2", b_fleet),
                                        KnownFleetRun("r3", 1.05 * b_fleet)};
   const ingest::OperatingCondition cond{25.0, 5000.0};
   const Prior prior = BuildPrior(fleet, cond, 0.05);
@@ -230,7 +237,8 @@ TEST(PriorTest, FewPointsFollowThePriorManyFollowTheData) {
   o.threshold_g = 1e4;
   const Prediction few = Predict(KnownTrend(6, b_true, 0.05, 3), cond, fleet, o, "few");
   ASSERT_TRUE(few.used_prior);
-  EXPECT_LT(std::abs(few.rate_per_s - b_fleet), std::abs(few.rate_per_s - b_true)) << few.rate_per_s;
+  EXPECT_LT(std::abs(few.rate_per_s - b_fleet), std::abs(few.rate_per_s - b_true))
+      << few.rate_per_s;
   const Prediction many = Predict(KnownTrend(300, b_true, 0.05, 4), cond, fleet, o, "many");
   EXPECT_NEAR(many.rate_per_s, b_true, 0.05 * b_true);
   EXPECT_LT(many.cov[1][1], few.cov[1][1]);
@@ -313,7 +321,8 @@ TEST(ReliabilityTest, PlateauGetsTheFleetEstimateOnlyWithAFleet) {
     Predict(plateau, {25.0, 5000.0}, {}, o, "flat");
     FAIL() << "expected DataError";
   } catch (const DataError& e) {
-    EXPECT_NE(std::string(e.what()).find("flat: no degradation trend"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("flat: no degradation trend"), std::string::npos)
+        << e.what();
   }
   const std::vector<FleetRun> fleet = {LifeOnlyRun("r1", 500), LifeOnlyRun("r2", 2000)};
   const Prediction p = Predict(plateau, {25.0, 5000.0}, fleet, o, "flat");
@@ -371,7 +380,8 @@ TEST(FemtoPrognosis, CutsWithLeaveOneRunOutPrior) {
       }
     }
     for (const auto& r : fleet)
-      std::printf("%s: prior %s, post-FPT life %.0f s, %s\n", id, r.source.c_str(), r.post_fpt_life_s,
+      std::printf("%s: prior %s, post-FPT life %.0f s, %s\n", id, r.source.c_str(),
+                  r.post_fpt_life_s,
                   r.has_law ? "law and life" : ("life only: " + r.law_refusal).c_str());
     if (fleet.empty()) std::printf("%s: no usable prior run; predicted without prior\n", id);
     for (const auto& c : CutAndPredict(*LoadRun(id), fleet)) all.push_back(c);

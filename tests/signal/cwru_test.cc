@@ -20,17 +20,17 @@ struct Loaded {
 };
 
 // Reads the record's own channel (DE); skips the test if the file is not there.
-#define LOAD_OR_SKIP(var, id)                                                              \
-  Loaded var;                                                                              \
-  do {                                                                                     \
-    const auto root = ResolveDataRoot();                                                   \
-    if (!root) GTEST_SKIP() << "no data root: " << DataRootHelp();                         \
-    var.spec = ingest::ResolveRecord("cwru", id, *root);                                   \
-    if (!std::filesystem::exists(var.spec.file))                                           \
-      GTEST_SKIP() << "missing " << var.spec.file.string();                                \
-    ingest::ReadOptions ro;                                                                \
-    ro.channel = var.spec.channel;                                                         \
-    var.rec = ingest::ReadRecording(var.spec.file, ingest::Format::kCwru, ro);             \
+#define LOAD_OR_SKIP(var, id)                                                  \
+  Loaded var;                                                                  \
+  do {                                                                         \
+    const auto root = ResolveDataRoot();                                       \
+    if (!root) GTEST_SKIP() << "no data root: " << DataRootHelp();             \
+    var.spec = ingest::ResolveRecord("cwru", id, *root);                       \
+    if (!std::filesystem::exists(var.spec.file))                               \
+      GTEST_SKIP() << "missing " << var.spec.file.string();                    \
+    ingest::ReadOptions ro;                                                    \
+    ro.channel = var.spec.channel;                                             \
+    var.rec = ingest::ReadRecording(var.spec.file, ingest::Format::kCwru, ro); \
   } while (0)
 
 // Pearson kurtosis of the DE channel against Smith & Randall's tabulated values (physics.md
@@ -58,12 +58,14 @@ struct EnvelopeCase {
 // strongest line is within 2% of neither BPFO nor BPFI, neither fundamental reaches
 // DiagnosisOptions::min_snr, and the diagnosis is "none".
 TEST(CwruTest, EnvelopeDiagnosis) {
-  const EnvelopeCase cases[] = {{"130", "bpfo", "bpfo"}, {"105", "bpfi", "bpfi"}, {"97", "none", "none"}};
+  const EnvelopeCase cases[] = {
+      {"130", "bpfo", "bpfo"}, {"105", "bpfi", "bpfi"}, {"97", "none", "none"}};
   for (const EnvelopeCase& c : cases) {
     LOAD_OR_SKIP(l, c.id);
     const std::vector<double>& x = l.rec.channels[0].samples;
     ASSERT_GT(l.rec.condition.shaft_speed_hz, 0.0);
-    const FaultFrequencies f = ComputeFaultFrequencies(l.spec.bearing, l.rec.condition.shaft_speed_hz);
+    const FaultFrequencies f =
+        ComputeFaultFrequencies(l.spec.bearing, l.rec.condition.shaft_speed_hz);
     const FeatureOptions fo;
     const EnvelopeSpectrum s = ComputeFaultEnvelope(x, l.rec.sample_rate_hz, f.bpfi_hz, fo);
     EXPECT_TRUE(s.band_from_kurtogram);
@@ -87,7 +89,8 @@ TEST(CwruTest, EnvelopeDiagnosis) {
     if (std::string(c.dominant) == "none") {
       for (const FamilyScore& fs : d.families) {
         if (fs.family != FaultFamily::kBpfo && fs.family != FaultFamily::kBpfi) continue;
-        EXPECT_LT(fs.metrics.harmonics.front().line.snr, dopt.min_snr) << FaultFamilyName(fs.family);
+        EXPECT_LT(fs.metrics.harmonics.front().line.snr, dopt.min_snr)
+            << FaultFamilyName(fs.family);
       }
     }
   }
@@ -99,7 +102,8 @@ TEST(CwruTest, FeaturesOfOuterRaceRecord) {
   l.rec.bearing = l.spec.bearing;  // the catalog geometry, whatever the reader filled in
   const std::vector<FeatureRow> rows = ExtractFeatures(l.rec, FeatureOptions{});
   ASSERT_EQ(rows.size(), 1u);
-  const double bpfo = ComputeFaultFrequencies(l.spec.bearing, l.rec.condition.shaft_speed_hz).bpfo_hz;
+  const double bpfo =
+      ComputeFaultFrequencies(l.spec.bearing, l.rec.condition.shaft_speed_hz).bpfo_hz;
   EXPECT_NEAR(rows[0].bpfo.peak_hz, bpfo, 0.02 * bpfo);
   EXPECT_GT(rows[0].bpfo.snr, 10.0);
 }

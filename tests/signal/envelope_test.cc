@@ -25,7 +25,8 @@ TEST_P(AmEnvelopeTest, RecoversModulationFrequencyAndDepth) {
   std::vector<double> x(kN);
   for (std::size_t i = 0; i < kN; ++i) {
     const double t = double(i) / kFs;
-    x[i] = (1 + m * std::cos(2 * std::numbers::pi * fm * t)) * std::cos(2 * std::numbers::pi * fc * t);
+    x[i] =
+        (1 + m * std::cos(2 * std::numbers::pi * fm * t)) * std::cos(2 * std::numbers::pi * fc * t);
   }
   EnvelopeOptions o;
   o.band_low_hz = 1500;
@@ -70,7 +71,8 @@ TEST(EnvelopeTest, DecimatedSesEqualsDirectDftOfSquaredEnvelope) {
   for (std::size_t j : {1u, 87u, 174u, 500u, 1234u}) {
     std::complex<double> acc = 0;
     for (std::size_t n = 0; n < e.size(); ++n)
-      acc += (e[n] - mean) * std::polar(1.0, -2 * std::numbers::pi * double(j * n % e.size()) / double(e.size()));
+      acc += (e[n] - mean) *
+             std::polar(1.0, -2 * std::numbers::pi * double(j * n % e.size()) / double(e.size()));
     const double direct = 2 * std::abs(acc) / double(e.size());
     EXPECT_NEAR(s.amplitude[j], direct, 1e-9 * (1 + direct)) << "bin " << j;
   }

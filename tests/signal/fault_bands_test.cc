@@ -99,7 +99,8 @@ TEST(FaultBandsTest, HarmonicsBeyondSpectrumAreNotFound) {
   EnvelopeOptions o;
   o.band_low_hz = 3000;
   o.band_high_hz = 3250;  // SES ends at 250 Hz
-  const EnvelopeSpectrum s = ComputeEnvelopeSpectrum(testing::MakeImpacts(Train(f.bpfo_hz)), 12000, o);
+  const EnvelopeSpectrum s =
+      ComputeEnvelopeSpectrum(testing::MakeImpacts(Train(f.bpfo_hz)), 12000, o);
   const FaultBandMetrics m = MeasureFaultFamily(s, f.bpfo_hz, FaultBandOptions{});
   EXPECT_TRUE(m.harmonics[0].line.found);
   EXPECT_TRUE(m.harmonics[1].line.found);

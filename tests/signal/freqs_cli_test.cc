@@ -86,9 +86,9 @@ TEST_F(FreqsCliTest, TableForAdHocGeometry) {
 
 // Usage errors exit with code 2 (docs/errors.md).
 TEST_F(FreqsCliTest, UsageErrors) {
-  EXPECT_EQ(RunFreqs("--rpm 1500").exit_code, 2);                        // no bearing
-  EXPECT_EQ(RunFreqs("--bearing 6203").exit_code, 2);                    // no speed
-  EXPECT_EQ(RunFreqs("--bearing nosuch --rpm 1500").exit_code, 2);      // unknown id
+  EXPECT_EQ(RunFreqs("--rpm 1500").exit_code, 2);                          // no bearing
+  EXPECT_EQ(RunFreqs("--bearing 6203").exit_code, 2);                      // no speed
+  EXPECT_EQ(RunFreqs("--bearing nosuch --rpm 1500").exit_code, 2);         // unknown id
   EXPECT_EQ(RunFreqs("--geometry 7.94,39.04,9 --rpm 1500").exit_code, 2);  // 3 values
   EXPECT_EQ(RunFreqs("--geometry 40,39.04,9,0 --rpm 1500").exit_code, 2);  // d > D
   EXPECT_EQ(RunFreqs("--bearing 6203 --rpm -5").exit_code, 2);

@@ -15,7 +15,7 @@ namespace {
 // fir1 against an independent implementation: scipy.signal.firwin(17, 0.4) and
 // firwin(25, 0.4·2/3) (Hamming window, unit DC gain), scipy 1.10.1, printed to 17 digits.
 TEST(Fir1Test, MatchesScipyFirwin) {
-  const double h16[] = {-1.8725211670902768e-03, 3.0766971316153829e-03, 1.0843204057061977e-02,
+  const double h16[] = {-1.8725211670902768e-03, 3.0766971316153829e-03,  1.0843204057061977e-02,
                         -5.6798812653624764e-18, -4.0902339055576796e-02, -4.4692984361066959e-02,
                         8.1011737060229752e-02,  2.9237130872031336e-01,  4.0032979522902717e-01};
   const std::vector<double> h = Fir1(16, 0.4);
@@ -24,10 +24,10 @@ TEST(Fir1Test, MatchesScipyFirwin) {
     EXPECT_NEAR(h[i], h16[i], 1e-15) << i;
     EXPECT_NEAR(h[16 - i], h16[i], 1e-15) << i;  // symmetric (linear phase)
   }
-  const double h24[] = {-0.00124723635265198, 0.00057557514998349, 0.00390393027050074,
-                        0.00722236870636084,  0.00501656381365187, -0.00778502717654269,
+  const double h24[] = {-0.00124723635265198, 0.00057557514998349,  0.00390393027050074,
+                        0.00722236870636084,  0.00501656381365187,  -0.00778502717654269,
                         -0.0272439559430372,  -0.03633329467652856, -0.01273887213464185,
-                        0.05395975502376291,  0.14851850968010538, 0.23282718978692224,
+                        0.05395975502376291,  0.14851850968010538,  0.23282718978692224,
                         0.2666489877042295};
   const std::vector<double> g = Fir1(24, 0.4 * 2.0 / 3.0);
   ASSERT_EQ(g.size(), 25u);
@@ -49,7 +49,8 @@ TEST(KurtogramTest, RowLayout) {
     const KurtogramRow& row = kg.rows[r];
     EXPECT_EQ(row.kurtosis.size(), bands[r]) << "row " << r;
     EXPECT_NEAR(row.bandwidth_hz * double(row.kurtosis.size()), 4000.0, 1e-9) << "row " << r;
-    const double expected_level = r == 0 ? 0.0 : (r % 2 == 1 ? (r + 1) / 2 : r / 2 + std::log2(3.0) - 1);
+    const double expected_level =
+        r == 0 ? 0.0 : (r % 2 == 1 ? (r + 1) / 2 : r / 2 + std::log2(3.0) - 1);
     EXPECT_NEAR(row.level, expected_level, 1e-12) << "row " << r;
     for (double k : row.kurtosis) EXPECT_GE(k, 0.0);
   }
@@ -64,8 +65,8 @@ TEST(KurtogramTest, LevelZeroIsExcessKurtosis) {
   EXPECT_NEAR(kg.rows[0].kurtosis[0], ComputeTimeStats(x).kurtosis - 3.0, 1e-9);
 }
 
-// White noise plus impacts that ring a resonance at 2.5, 6 or 8.3 kHz (fs = 20 kHz): the best band contains
-// the resonance, and it is narrower than the full band (the noise outside is rejected).
+// White noise plus impacts that ring a resonance at 2.5, 6 or 8.3 kHz (fs = 20 kHz): the best band
+// contains the resonance, and it is narrower than the full band (the noise outside is rejected).
 TEST(KurtogramTest, BestBandContainsTheResonance) {
   for (double resonance : {2500.0, 6000.0, 8300.0}) {
     testing::ImpactTrain p;

@@ -50,8 +50,7 @@ TEST_P(SpectrumWindowTest, SubBinBiasBelowFiveHundredthsOfABin) {
     ASSERT_TRUE(p.found);
     EXPECT_LT(std::fabs(p.frequency_hz - f) / s.resolution_hz, 0.05)
         << WindowName(w) << " frac " << frac << " got " << p.frequency_hz;
-    EXPECT_NEAR(p.amplitude, 2.0, 0.02)
-        << WindowName(w) << " frac " << frac;
+    EXPECT_NEAR(p.amplitude, 2.0, 0.02) << WindowName(w) << " frac " << frac;
   }
 }
 

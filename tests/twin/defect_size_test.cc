@@ -51,8 +51,8 @@ double ContactModePeriod(const TwinParameters& p) {
   b.BallLoads(x, phi.data(), q.data());
   double kc = 0;
   for (std::size_t j = 0; j < q.size(); ++j) {
-    kc += 1.5 * std::cbrt(b.ball_stiffness() * b.ball_stiffness() * q[j]) *
-          std::sin(phi[j]) * std::sin(phi[j]);
+    kc += 1.5 * std::cbrt(b.ball_stiffness() * b.ball_stiffness() * q[j]) * std::sin(phi[j]) *
+          std::sin(phi[j]);
   }
   const auto& s = p.structure;
   Eigen::Matrix2d k, m;
@@ -95,8 +95,10 @@ void ExpectNonDecreasing(DefectLocation loc, const char* name) {
   base.defect.location = loc;
   base.defect.depth_m = 0.6e-3;
   const double half_period = 0.5 * ContactModePeriod(base);
-  std::printf("%s race, depth limit 0.6 mm, contact mode %.0f Hz: width_mm entry-to-exit_ms "
-              "rms_g line_g kurtosis\n", name, 0.5 / half_period);
+  std::printf(
+      "%s race, depth limit 0.6 mm, contact mode %.0f Hz: width_mm entry-to-exit_ms "
+      "rms_g line_g kurtosis\n",
+      name, 0.5 / half_period);
   for (double w : widths_mm) {
     std::vector<double> r, l, k;
     for (std::uint64_t seed : seeds) {
@@ -110,8 +112,8 @@ void ExpectNonDecreasing(DefectLocation loc, const char* name) {
       const auto rec = Simulate(p, o);
       const auto v = Tail(rec, "vertical", 0);
       const FaultOrders ord = TwinFaultOrders(p);
-      const double f = (loc == DefectLocation::kOuterRace ? ord.bpfo : ord.bpfi) *
-                       p.operating.shaft_speed_hz;
+      const double f =
+          (loc == DefectLocation::kOuterRace ? ord.bpfo : ord.bpfi) * p.operating.shaft_speed_hz;
       r.push_back(Rms(v));
       l.push_back(signal::FindPeak(Envelope(v, o.fs_hz), f, 1.0).amplitude);
       k.push_back(signal::ComputeTimeStats(v).kurtosis);

@@ -58,7 +58,7 @@ TwinParameters Params() { return DefaultTwinParameters("6205"); }
 // Derivatives follow the wiring: the lag sees the ramp's value at the same t.
 TEST(Diagram, DerivativesFollowWiring) {
   DiagramBuilder b;
-  auto& lag = b.Add<Lag>();   // Added first: evaluation must still run the ramp before it.
+  auto& lag = b.Add<Lag>();  // Added first: evaluation must still run the ramp before it.
   auto& ramp = b.Add<Ramp>();
   b.Connect(ramp.out(), lag.in());
   auto d = b.Build();
@@ -212,8 +212,8 @@ TEST(Bearing, StartsInStaticEquilibrium) {
   const auto& s = p.structure;
   const double g = s.gravity_m_per_s2;
   const double support = s.shaft_stiffness_n_per_m * x[1] + s.pedestal_stiffness_n_per_m * x[3];
-  const double total = p.operating.radial_load_n + (s.shaft_mass_kg + s.pedestal_mass_kg +
-                                                    s.resonator_mass_kg) * g;
+  const double total =
+      p.operating.radial_load_n + (s.shaft_mass_kg + s.pedestal_mass_kg + s.resonator_mass_kg) * g;
   EXPECT_NEAR(-support, total, 1e-6 * total);
   EXPECT_DOUBLE_EQ(xd[10], 2 * M_PI * p.operating.shaft_speed_hz);
 }

@@ -15,7 +15,10 @@ class Oscillator final : public OdeSystem {
  public:
   explicit Oscillator(double omega) : omega_(omega) {}
   int num_states() const override { return 2; }
-  void InitialState(double* x0) const override { x0[0] = 1; x0[1] = 0; }
+  void InitialState(double* x0) const override {
+    x0[0] = 1;
+    x0[1] = 0;
+  }
   void Derivatives(double, const double* x, double* xd) const override {
     xd[0] = x[1];
     xd[1] = -omega_ * omega_ * x[0];
@@ -66,11 +69,13 @@ TEST(IntegrateFast, MaxStepsAndDivergence) {
   Oscillator osc(1e5);
   IntegratorOptions opt;
   opt.max_steps = 10;
-  EXPECT_THROW(IntegrateFast(osc, 0, 1e-4, 100, opt, [](long, double, const double*, const double*) {}),
-               SolverError);
+  EXPECT_THROW(
+      IntegrateFast(osc, 0, 1e-4, 100, opt, [](long, double, const double*, const double*) {}),
+      SolverError);
   opt.max_steps = 0;  // ω·h = 10 is far beyond RK4's stability limit: must fail loudly.
-  EXPECT_THROW(IntegrateFast(osc, 0, 1e-4, 2000, opt, [](long, double, const double*, const double*) {}),
-               SolverError);
+  EXPECT_THROW(
+      IntegrateFast(osc, 0, 1e-4, 2000, opt, [](long, double, const double*, const double*) {}),
+      SolverError);
 }
 
 TEST(IntegratorOptions, DefaultsValidAndRejections) {

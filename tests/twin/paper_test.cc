@@ -56,7 +56,8 @@ TEST(PaperReproduction, OuterRaceSettlesThenImpactsAtBpfo) {
   // within ±15 % of the mean RMS of the last 2 s.
   const int win = 1200;
   std::vector<double> rms;
-  for (std::size_t i = 0; i + win <= v.size(); i += win) rms.push_back(Rms(std::span(v).subspan(i, win)));
+  for (std::size_t i = 0; i + win <= v.size(); i += win)
+    rms.push_back(Rms(std::span(v).subspan(i, win)));
   double ref = 0;
   for (std::size_t i = rms.size() - 20; i < rms.size(); ++i) ref += rms[i] / 20;
   std::size_t settled = rms.size();
@@ -90,9 +91,8 @@ double LineOffsetFromKinematics(TwinParameters p) {
   o.seed = 11;
   const auto r = Simulate(p, o);
   const FaultOrders ord = TwinFaultOrders(p);
-  const double theory =
-      (p.defect.location == DefectLocation::kOuterRace ? ord.bpfo : ord.bpfi) *
-      p.operating.shaft_speed_hz;
+  const double theory = (p.defect.location == DefectLocation::kOuterRace ? ord.bpfo : ord.bpfi) *
+                        p.operating.shaft_speed_hz;
   const auto env = Envelope(Tail(r, "vertical", 0), o.fs_hz);
   const auto peak = signal::FindPeak(env, theory, 1.0);
   EXPECT_GT(peak.snr, 10.0);
@@ -121,8 +121,7 @@ TEST(PaperReproduction, FaultFrequencyTable) {
     const double theory = (outer ? ord.bpfo : ord.bpfi) * 25.0;
     std::printf("%-6s %10.2f %10.2f %10.2f %9.3f | %10.4f %10.4f %9.4f\n",
                 outer ? "outer" : "inner", outer ? 76.35 : 123.64, outer ? 76.67 : 123.3,
-                outer ? 76.5 : 123.3, outer ? 0.419 : 0.276, theory, theory * (1 + err),
-                err * 100);
+                outer ? 76.5 : 123.3, outer ? 0.419 : 0.276, theory, theory * (1 + err), err * 100);
     EXPECT_LT(std::abs(err), 0.0005);  // Spec: within 0.05 % of theory with sub-bin estimation.
   }
   // The 6205 (CWRU) at its default 1750 rpm, for docs/model.md "Slip as default physics".
@@ -130,12 +129,12 @@ TEST(PaperReproduction, FaultFrequencyTable) {
     TwinParameters p = DefaultTwinParameters("6205");
     p.defect.location = loc;
     const FaultOrders ord = TwinFaultOrders(p);
-    const double theory = (loc == DefectLocation::kOuterRace ? ord.bpfo : ord.bpfi) *
-                          p.operating.shaft_speed_hz;
+    const double theory =
+        (loc == DefectLocation::kOuterRace ? ord.bpfo : ord.bpfi) * p.operating.shaft_speed_hz;
     const double err = LineOffsetFromKinematics(p);
     std::printf("6205 %-6s theory %.4f Hz, twin %.4f Hz, err %.4f %%\n",
-                loc == DefectLocation::kOuterRace ? "outer" : "inner", theory,
-                theory * (1 + err), err * 100);
+                loc == DefectLocation::kOuterRace ? "outer" : "inner", theory, theory * (1 + err),
+                err * 100);
     EXPECT_LT(std::abs(err), 0.0005);
   }
 }

@@ -25,13 +25,16 @@ int RunSimulate(const std::string& args) {
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
 
-fs::path TempDir(const std::string& name) { return bt::test_support::FreshDir("bt_twin_cli_", name); }
+fs::path TempDir(const std::string& name) {
+  return bt::test_support::FreshDir("bt_twin_cli_", name);
+}
 
 TEST(SimulateCli, WritesCsvMatAndSidecar) {
   const fs::path d = TempDir("ok");
   const fs::path out = d / "run.csv";
   ASSERT_EQ(RunSimulate("--bearing 6203 --rpm 1500 --load 1000 --fault inner --defect-width-mm 0.8 "
-                "--defect-depth-mm 0.2 --duration 0.25 --fs 12000 --seed 9 --out " + out.string()),
+                        "--defect-depth-mm 0.2 --duration 0.25 --fs 12000 --seed 9 --out " +
+                        out.string()),
             0);
   ASSERT_TRUE(fs::exists(out));
   EXPECT_TRUE(fs::exists(d / "run.mat"));
@@ -54,15 +57,20 @@ TEST(SimulateCli, WritesCsvMatAndSidecar) {
             std::string::npos);
   // The sidecar's parameters reproduce the run through --params.
   const fs::path again = d / "again.csv";
-  ASSERT_EQ(RunSimulate("--params " + (d / "run.params.json").string() + " --duration 0.25 --seed 9 "
-                "--out " + again.string()),
+  ASSERT_EQ(RunSimulate("--params " + (d / "run.params.json").string() +
+                        " --duration 0.25 --seed 9 "
+                        "--out " +
+                        again.string()),
             2);  // The sidecar is not a bare parameter file: strict JSON rejects it as config.
   std::ofstream(d / "p.json") << j.at("parameters").dump();
-  ASSERT_EQ(RunSimulate("--params " + (d / "p.json").string() + " --duration 0.25 --fs 12000 --seed 9 "
-                "--out " + again.string()),
+  ASSERT_EQ(RunSimulate("--params " + (d / "p.json").string() +
+                        " --duration 0.25 --fs 12000 --seed 9 "
+                        "--out " +
+                        again.string()),
             0);
   std::ifstream a(out), b(again);
-  std::string sa((std::istreambuf_iterator<char>(a)), {}), sb((std::istreambuf_iterator<char>(b)), {});
+  std::string sa((std::istreambuf_iterator<char>(a)), {}),
+      sb((std::istreambuf_iterator<char>(b)), {});
   EXPECT_EQ(sa, sb);
 }
 
@@ -72,8 +80,9 @@ TEST(SimulateCli, BadFlagsExit2WithoutFiles) {
   EXPECT_EQ(RunSimulate("--bearing 6207 --out " + out), 2);
   EXPECT_EQ(RunSimulate("--fault crack --out " + out), 2);
   EXPECT_EQ(RunSimulate("--fs -5 --out " + out), 2);
-  EXPECT_EQ(RunSimulate("--duration 0.1"), 2);                        // --out missing.
-  EXPECT_EQ(RunSimulate("--defect-width-mm 9 --fault outer --out " + out), 2);  // Wider than the ball.
+  EXPECT_EQ(RunSimulate("--duration 0.1"), 2);  // --out missing.
+  EXPECT_EQ(RunSimulate("--defect-width-mm 9 --fault outer --out " + out),
+            2);  // Wider than the ball.
   EXPECT_EQ(RunSimulate("--duration 0.1 --out " + (d / "x.txt").string()), 2);
   EXPECT_TRUE(fs::is_empty(d));
 }

@@ -210,7 +210,8 @@ TEST_P(ReferenceIntegratorModes, RestartsAtTimeEdgesAndMatchesPiecewiseSolution)
   ASSERT_EQ(s.t.size(), static_cast<std::size_t>(n));
   EXPECT_EQ(stats.root_restarts, 2);
   double err = 0.0;
-  for (long k = 0; k < n; ++k) err = std::max(err, std::abs(s.x[k][0] - PulsedDecay::Exact(s.t[k])));
+  for (long k = 0; k < n; ++k)
+    err = std::max(err, std::abs(s.x[k][0] - PulsedDecay::Exact(s.t[k])));
   EXPECT_LT(err, kGlobalErrorFactor * 1e-7);  // |x| <= 1.
   // Sample 50 sits on the falling edge.
   EXPECT_EQ(s.t[50], PulsedDecay::kTOff);
@@ -311,8 +312,7 @@ TEST_P(ReferenceIntegratorModes, ExceptionFromDerivativesPropagates) {
     }
   };
   auto ignore = [](long, double, const double*, const double*) {};
-  EXPECT_THROW(IntegrateCvode(Throwing(), 0.0, 1e-3, 50, Settings(1e-6, 1e-12), GetParam(),
-                              ignore),
+  EXPECT_THROW(IntegrateCvode(Throwing(), 0.0, 1e-3, 50, Settings(1e-6, 1e-12), GetParam(), ignore),
                ModelFailure);
 }
 
@@ -326,9 +326,8 @@ TEST_P(ReferenceIntegratorModes, ExceptionFromRootsPropagates) {
     }
   };
   auto ignore = [](long, double, const double*, const double*) {};
-  EXPECT_THROW(
-      IntegrateCvode(Throwing(), 0.0, 1e-3, 50, Settings(1e-6, 1e-12), GetParam(), ignore),
-      ModelFailure);
+  EXPECT_THROW(IntegrateCvode(Throwing(), 0.0, 1e-3, 50, Settings(1e-6, 1e-12), GetParam(), ignore),
+               ModelFailure);
 }
 
 // A model that turns non-finite from some time on cannot be integrated past it: SolverError

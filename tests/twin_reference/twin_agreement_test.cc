@@ -79,8 +79,8 @@ TEST_F(TwinAgreement, FastRmsMatchesTightReference) {
     const double fast = Rms(fast_->recording, channel);
     const double ref = Rms(ref6_->recording, channel);
     ASSERT_GT(ref, 0.0) << channel;
-    EXPECT_LT(std::abs(fast - ref) / ref, 0.02) << channel << ": fast " << fast << " g, ref " << ref
-                                                << " g";
+    EXPECT_LT(std::abs(fast - ref) / ref, 0.02)
+        << channel << ": fast " << fast << " g, ref " << ref << " g";
   }
 }
 
@@ -90,8 +90,8 @@ TEST_F(TwinAgreement, ReferenceRmsConvergedAtSeedTolerance) {
   for (const char* channel : {"vertical", "horizontal"}) {
     const double loose = Rms(ref4_->recording, channel);
     const double tight = Rms(ref6_->recording, channel);
-    EXPECT_LT(std::abs(loose - tight) / tight, 0.01) << channel << ": rtol 1e-4 " << loose
-                                                     << " g, 1e-6 " << tight << " g";
+    EXPECT_LT(std::abs(loose - tight) / tight, 0.01)
+        << channel << ": rtol 1e-4 " << loose << " g, 1e-6 " << tight << " g";
   }
 }
 
@@ -104,7 +104,8 @@ TEST_F(TwinAgreement, EnvelopeSpectrumFaultLinesAgree) {
   const auto& ref_x = ref6_->recording.channels.at(ref6_->recording.ChannelIndex("vertical"));
   const auto& fast_x = fast_->recording.channels.at(fast_->recording.ChannelIndex("vertical"));
   signal::EnvelopeOptions opts;  // Band from the kurtogram of the reference...
-  const signal::EnvelopeSpectrum ref_ses = signal::ComputeEnvelopeSpectrum(ref_x.samples, kFsHz, opts);
+  const signal::EnvelopeSpectrum ref_ses =
+      signal::ComputeEnvelopeSpectrum(ref_x.samples, kFsHz, opts);
   opts.band_low_hz = ref_ses.band_low_hz;  // ...and the same band for the fast signal.
   opts.band_high_hz = ref_ses.band_high_hz;
   const signal::EnvelopeSpectrum fast_ses =

@@ -16,7 +16,8 @@ std::filesystem::path Bin() {
 
 int RunCli(const std::string& args, std::string* err) {
   const auto log = std::filesystem::temp_directory_path() / "bt_update_cli_test.err";
-  const int rc = std::system((Bin().string() + " " + args + " > /dev/null 2> " + log.string()).c_str());
+  const int rc =
+      std::system((Bin().string() + " " + args + " > /dev/null 2> " + log.string()).c_str());
   std::ifstream in(log);
   err->assign(std::istreambuf_iterator<char>(in), {});
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
@@ -39,8 +40,11 @@ TEST_F(UpdateCliTest, GarbageFileIsADataError) {
   const auto bad = dir_ / "bad.csv";
   std::ofstream(bad) << "not,a\nrecording\n";
   std::string err;
-  const int rc = RunCli("--file " + bad.string() + " --format xjtu --bearing uer204 --rpm 2250 "
-                     "--fault outer --json " + out_.string(), &err);
+  const int rc = RunCli("--file " + bad.string() +
+                            " --format xjtu --bearing uer204 --rpm 2250 "
+                            "--fault outer --json " +
+                            out_.string(),
+                        &err);
   EXPECT_NE(rc, 0);
   EXPECT_NE(err.find("bad.csv"), std::string::npos) << err;
   EXPECT_FALSE(std::filesystem::exists(out_));

@@ -19,16 +19,18 @@
 #include "common/data_root.h"
 #include "common/error.h"
 #include "ingest/catalog.h"
-#include "update/close_loop.h"
 #include "support/fresh_dir.h"
 #include "support/known_run.h"
+#include "update/close_loop.h"
 
 namespace bt::update {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path FreshDir(const std::string& name) { return bt::test_support::FreshDir("bt_close_loop_", name); }
+fs::path FreshDir(const std::string& name) {
+  return bt::test_support::FreshDir("bt_close_loop_", name);
+}
 
 constexpr double kLineG = 0.2;  // Hidden 50 Hz line [g], beside 0.5 g of sensor noise.
 
@@ -59,7 +61,8 @@ TEST(CloseLoopTest, NamesTheLineInterferenceTheCalibrationWasNotTold) {
     if (st.effect != EffectKind::kLineFrequency || !st.accepted) continue;
     EXPECT_NEAR(st.params[0].value, 50.0, 5.0);
     const ParamEstimate& a = st.params[1];
-    EXPECT_TRUE(std::abs(a.value - kLineG) <= 0.1 * kLineG || (a.lower95 <= kLineG && kLineG <= a.upper95))
+    EXPECT_TRUE(std::abs(a.value - kLineG) <= 0.1 * kLineG ||
+                (a.lower95 <= kLineG && kLineG <= a.upper95))
         << a.value << " [" << a.lower95 << ", " << a.upper95 << "]";
   }
   EXPECT_LT(r.final_holdout.combined, r.initial_holdout.combined);

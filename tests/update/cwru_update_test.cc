@@ -55,12 +55,14 @@ TEST(CwruUpdateTest, HeldOutFaultFrequencyErrorBelowPaper) {
       {"130", "131"}, {"105", "106"}, {"197", "198"}, {"234", "235"}, {"169", "170"}};
   double before = 0, after = 0;
   int n = 0, contact = 0;
-  std::string table = "| fit | held out | added | held-out error before % | after % | paper % |\n"
-                      "|---|---|---|---|---|---|\n";
+  std::string table =
+      "| fit | held out | added | held-out error before % | after % | paper % |\n"
+      "|---|---|---|---|---|---|\n";
   for (const auto& [fit_id, hold_id] : pairs) {
     MeasuredInput fit, hold;
     std::string why;
-    if (!Load("cwru", fit_id, &fit, &why) || !Load("cwru", hold_id, &hold, &why)) GTEST_SKIP() << why;
+    if (!Load("cwru", fit_id, &fit, &why) || !Load("cwru", hold_id, &hold, &why))
+      GTEST_SKIP() << why;
     const UpdateResult r = RunUpdate(MakeProblem({fit}, {hold}), UpdateOptions{}, Progress(true));
     std::printf("%s\n", MarkdownTable(r).c_str());
     std::string added;

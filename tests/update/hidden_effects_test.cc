@@ -45,8 +45,8 @@ UpdateResult RunHidden(const twin::TwinParameters& declared,
   Case c;
   c.fs_hz = so.fs_hz;
   c.declared = declared;
-  c.family = declared.defect.location == twin::DefectLocation::kOuterRace ? Family::kBpfo
-                                                                          : Family::kNone;
+  c.family =
+      declared.defect.location == twin::DefectLocation::kOuterRace ? Family::kBpfo : Family::kNone;
   UpdateProblem problem;
   c.label = "first second";
   c.samples.assign(x.begin(), x.begin() + static_cast<long>(x.size() / 2));
@@ -95,9 +95,8 @@ TEST(HiddenEffectsTest, NothingHiddenAddsNothing) {
 
 // Speed 0.5% above nominal: every shaft-locked line scales; the 1× line pins the ratio.
 TEST(HiddenEffectsTest, SpeedHalfPercentAboveNominal) {
-  const UpdateResult r = RunHidden(Declared(), [](twin::TwinParameters* p) {
-    p->operating.shaft_speed_hz *= 1.005;
-  });
+  const UpdateResult r =
+      RunHidden(Declared(), [](twin::TwinParameters* p) { p->operating.shaft_speed_hz *= 1.005; });
   ASSERT_FALSE(r.added.empty()) << r.verdict;
   EXPECT_EQ(r.added.front(), EffectKind::kSpeedError);
   ExpectEstimate(Param(r, EffectKind::kSpeedError), 1.005, 0.005);
@@ -109,9 +108,8 @@ TEST(HiddenEffectsTest, SpeedHalfPercentAboveNominal) {
 
 // 1.5% ball slip: the fault harmonics smear. Named, and the held-out residual halves.
 TEST(HiddenEffectsTest, SlipIsNamed) {
-  const UpdateResult r = RunHidden(Declared(), [](twin::TwinParameters* p) {
-    p->effects.slip_std_fraction = 0.015;
-  });
+  const UpdateResult r =
+      RunHidden(Declared(), [](twin::TwinParameters* p) { p->effects.slip_std_fraction = 0.015; });
   ASSERT_FALSE(r.added.empty()) << r.verdict;
   EXPECT_EQ(r.added.front(), EffectKind::kSlip);
   EXPECT_LE(r.final_holdout.combined, kMinResidualCut * r.initial_holdout.combined);
@@ -121,9 +119,8 @@ TEST(HiddenEffectsTest, SlipIsNamed) {
 // the fit residual halved. A single-seed twin missed both (0.0119 [0.0072, 0.0141], cut 43%);
 // the twin replicates and the bootstrap interval are what make them hold (docs/update.md §5.1).
 TEST(HiddenEffectsTest, SlipEstimateWithinTenPercentAndFitResidualHalves) {
-  const UpdateResult r = RunHidden(Declared(), [](twin::TwinParameters* p) {
-    p->effects.slip_std_fraction = 0.015;
-  });
+  const UpdateResult r =
+      RunHidden(Declared(), [](twin::TwinParameters* p) { p->effects.slip_std_fraction = 0.015; });
   ExpectEstimate(Param(r, EffectKind::kSlip), 0.015, 0.015);
   ExpectResidualCut(r);
 }
@@ -131,9 +128,8 @@ TEST(HiddenEffectsTest, SlipEstimateWithinTenPercentAndFitResidualHalves) {
 // Unbalance on a healthy bearing (with an outer-race spall, a 1× vertical force is also what
 // load-zone modulation adds, and one vertical channel cannot tell them apart).
 TEST(HiddenEffectsTest, UnbalanceIsNamedOnAHealthyBearing) {
-  const UpdateResult r = RunHidden(Declared(false, 0.0), [](twin::TwinParameters* p) {
-    p->effects.unbalance_kg_m = 1e-3;
-  });
+  const UpdateResult r = RunHidden(
+      Declared(false, 0.0), [](twin::TwinParameters* p) { p->effects.unbalance_kg_m = 1e-3; });
   ASSERT_FALSE(r.added.empty()) << r.verdict;
   EXPECT_EQ(r.added.front(), EffectKind::kUnbalance);
   EXPECT_LE(r.final_fit.combined, kMinResidualCut * r.initial_fit.combined);
@@ -142,17 +138,15 @@ TEST(HiddenEffectsTest, UnbalanceIsNamedOnAHealthyBearing) {
 // At this level the 1× line is only 2–12 times its noise floor, so the measured record's own
 // noise moves the estimate (0.0018 here); the bootstrap interval must hold the truth.
 TEST(HiddenEffectsTest, UnbalanceEstimateWithinTenPercent) {
-  const UpdateResult r = RunHidden(Declared(false, 0.0), [](twin::TwinParameters* p) {
-    p->effects.unbalance_kg_m = 1e-3;
-  });
+  const UpdateResult r = RunHidden(
+      Declared(false, 0.0), [](twin::TwinParameters* p) { p->effects.unbalance_kg_m = 1e-3; });
   ExpectEstimate(Param(r, EffectKind::kUnbalance), 1e-3, 1e-3);
 }
 
 // Load-zone modulation m = 0.3: ±f_r sidebands around the BPFO harmonics.
 TEST(HiddenEffectsTest, LoadZoneSidebands) {
-  const UpdateResult r = RunHidden(Declared(), [](twin::TwinParameters* p) {
-    p->effects.load_modulation_index = 0.3;
-  });
+  const UpdateResult r = RunHidden(
+      Declared(), [](twin::TwinParameters* p) { p->effects.load_modulation_index = 0.3; });
   ASSERT_FALSE(r.added.empty()) << r.verdict;
   EXPECT_EQ(r.added.front(), EffectKind::kLoadModulation);
   ExpectEstimate(Param(r, EffectKind::kLoadModulation), 0.3, 0.3);
@@ -161,9 +155,8 @@ TEST(HiddenEffectsTest, LoadZoneSidebands) {
 
 // The structural resonance at 4 kHz instead of the declared 3 kHz.
 TEST(HiddenEffectsTest, ShiftedResonance) {
-  const UpdateResult r = RunHidden(Declared(), [](twin::TwinParameters* p) {
-    p->structure.resonator_frequency_hz = 4000;
-  });
+  const UpdateResult r = RunHidden(
+      Declared(), [](twin::TwinParameters* p) { p->structure.resonator_frequency_hz = 4000; });
   ASSERT_FALSE(r.added.empty()) << r.verdict;
   EXPECT_EQ(r.added.front(), EffectKind::kResonance);
   ExpectEstimate(Param(r, EffectKind::kResonance), 4000, 4000);

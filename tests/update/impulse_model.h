@@ -28,18 +28,18 @@ struct ImpulseModel {
   double ball_diameter_m = 7.94e-3;
   double pitch_diameter_m = 39.04e-3;
   double contact_angle_rad = 0.0;
-  bool outer_race_fault = true;      ///< false: no impulses (a healthy bearing).
+  bool outer_race_fault = true;  ///< false: no impulses (a healthy bearing).
   // The impulse train.
-  double impulse_g = 1.0;            ///< A: peak of each ringing impulse.
-  double slip_fraction = 0.0;        ///< σ: std of each inter-impulse interval / T.
-  double load_modulation = 0.0;      ///< m_L.
-  double resonance_hz = 3500.0;      ///< ω_n / 2π.
-  double damping_ratio = 0.05;       ///< ζ.
+  double impulse_g = 1.0;        ///< A: peak of each ringing impulse.
+  double slip_fraction = 0.0;    ///< σ: std of each inter-impulse interval / T.
+  double load_modulation = 0.0;  ///< m_L.
+  double resonance_hz = 3500.0;  ///< ω_n / 2π.
+  double damping_ratio = 0.05;   ///< ζ.
   // Shaft orders 1×, 2×, ... [g] and electrical lines at f_L, 2f_L, 3f_L [g].
   std::vector<double> shaft_orders_g = {0.02};
   double line_hz = 50.0;
   std::vector<double> line_harmonics_g;
-  double noise_g = 0.05;             ///< Gaussian white noise std.
+  double noise_g = 0.05;  ///< Gaussian white noise std.
 
   /// The outer-race fault rate: BPFO = (n/2)·f_r·(1 − (d/D)·cos φ).
   double Bpfo() const;

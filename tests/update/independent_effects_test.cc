@@ -25,8 +25,8 @@ namespace {
 // The declared twin of the generator's nominal machine.
 twin::TwinParameters Declared(const testing::ImpulseModel& g) {
   twin::TwinParameters p = twin::DefaultTwinParameters("6205");
-  p.defect.location = g.outer_race_fault ? twin::DefectLocation::kOuterRace
-                                         : twin::DefectLocation::kNone;
+  p.defect.location =
+      g.outer_race_fault ? twin::DefectLocation::kOuterRace : twin::DefectLocation::kNone;
   p.operating.shaft_speed_hz = 1797.0 / 60.0;
   p.structure.resonator_frequency_hz = 3500.0;
   p.effects.unbalance_kg_m = 2e-4;  // A visible 1× line, as the generator has.
@@ -73,12 +73,14 @@ struct HiddenCase {
 void PrintTo(const HiddenCase& c, std::ostream* os) { *os << c.name; }
 
 const HiddenCase kNothing{"nothing", [](testing::ImpulseModel*) {}, {}};
-const HiddenCase kSpeedUp{"speed +0.5%", [](testing::ImpulseModel* g) { g->shaft_hz *= 1.005; },
+const HiddenCase kSpeedUp{"speed +0.5%",
+                          [](testing::ImpulseModel* g) { g->shaft_hz *= 1.005; },
                           {EffectKind::kSpeedError}};
-const HiddenCase kSpeedDown{"speed -0.8%", [](testing::ImpulseModel* g) { g->shaft_hz *= 0.992; },
+const HiddenCase kSpeedDown{"speed -0.8%",
+                            [](testing::ImpulseModel* g) { g->shaft_hz *= 0.992; },
                             {EffectKind::kSpeedError}};
-const HiddenCase kSlip{"slip 1.5%", [](testing::ImpulseModel* g) { g->slip_fraction = 0.015; },
-                       {EffectKind::kSlip}};
+const HiddenCase kSlip{
+    "slip 1.5%", [](testing::ImpulseModel* g) { g->slip_fraction = 0.015; }, {EffectKind::kSlip}};
 const HiddenCase kContact{"contact angle 0.15 rad",
                           [](testing::ImpulseModel* g) { g->contact_angle_rad = 0.15; },
                           {EffectKind::kContactAngle}};
@@ -89,9 +91,14 @@ const HiddenCase kResonance{"resonance 4.5 kHz",
                             [](testing::ImpulseModel* g) { g->resonance_hz = 4500; },
                             {EffectKind::kResonance}};
 const HiddenCase kLines{"50 Hz lines",
-                        [](testing::ImpulseModel* g) { g->line_harmonics_g = {0.3, 0, 0.1}; },
+                        [](testing::ImpulseModel* g) {
+                          g->line_harmonics_g = {0.3, 0, 0.1};
+                        },
                         {EffectKind::kLineFrequency}};
-const HiddenCase kTwoX{"2x line", [](testing::ImpulseModel* g) { g->shaft_orders_g = {0.02, 0.2}; },
+const HiddenCase kTwoX{"2x line",
+                       [](testing::ImpulseModel* g) {
+                         g->shaft_orders_g = {0.02, 0.2};
+                       },
                        {EffectKind::kMisalignment}};
 const HiddenCase kSlipLines{"slip and 50 Hz lines",
                             [](testing::ImpulseModel* g) {
@@ -138,9 +145,8 @@ const auto kSeeds = ::testing::Values(11u, 12u, 13u, 14u);
 // seed.
 INSTANTIATE_TEST_SUITE_P(
     DISABLED_KnownFailures, IndependentGeneratorTest,
-    ::testing::Combine(::testing::Values(kNothing, kSpeedUp, kSpeedDown, kSlip, kContact,
-                                         kLoadZone, kResonance, kLines, kTwoX, kSlipLines,
-                                         kSpeedLines),
+    ::testing::Combine(::testing::Values(kNothing, kSpeedUp, kSpeedDown, kSlip, kContact, kLoadZone,
+                                         kResonance, kLines, kTwoX, kSlipLines, kSpeedLines),
                        kSeeds),
     CaseName);
 

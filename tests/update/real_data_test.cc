@@ -36,7 +36,8 @@ TEST(LateLifeUpdateTest, XjtuExcerptCannotResolveFaultLines) {
   in.label = "xjtu/2_5/" + snaps.back().path.filename().string();
   const std::size_t n = in.recording.num_samples();
   std::printf("XJTU 2_5 last snapshot: %zu samples = %.4f s, %.2f BPFO periods\n", n,
-              in.recording.duration_s(), in.recording.duration_s() * 3.083 * run.condition.shaft_speed_hz);
+              in.recording.duration_s(),
+              in.recording.duration_s() * 3.083 * run.condition.shaft_speed_hz);
   if (n < 2048) {
     // Too short to hold out half of it: a clear DataError, not a made-up answer.
     EXPECT_THROW(MakeProblem({in}, {}), bt::DataError);

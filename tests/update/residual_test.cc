@@ -47,7 +47,8 @@ SignatureContext Context(double f_fault, double f_shaft) {
 // The sub-bin line estimates recover the constructed frequencies and the SES amplitude 2m.
 TEST(SignatureTest, RecoversConstructedLines) {
   const SignatureOptions o;
-  const Signature s = ComputeSignature(Synthetic(107.3, 29.93, 2.0, 1), kFs, Context(107.3, 29.93), o);
+  const Signature s =
+      ComputeSignature(Synthetic(107.3, 29.93, 2.0, 1), kFs, Context(107.3, 29.93), o);
   ASSERT_FALSE(s.fault.empty());
   EXPECT_TRUE(s.fault[0].detected);
   EXPECT_NEAR(s.fault[0].frequency_hz, 107.3, 0.02);
@@ -63,7 +64,8 @@ TEST(SignatureTest, RecoversConstructedLines) {
 TEST(SignatureTest, LineCandidatesAvoidShaftOrders) {
   const SignatureContext c = Context(107.3, 29.93);
   auto has = [&](double f) {
-    for (double v : c.line_candidates_hz) if (std::abs(v - f) < 1e-9) return true;
+    for (double v : c.line_candidates_hz)
+      if (std::abs(v - f) < 1e-9) return true;
     return false;
   };
   EXPECT_TRUE(has(50));
@@ -74,7 +76,8 @@ TEST(SignatureTest, LineCandidatesAvoidShaftOrders) {
 
 // A signature against itself leaves every term zero.
 TEST(ResidualTest, SelfResidualIsZero) {
-  const Signature s = ComputeSignature(Synthetic(107.3, 29.93, 1.0, 2), kFs, Context(107.3, 29.93), {});
+  const Signature s =
+      ComputeSignature(Synthetic(107.3, 29.93, 1.0, 2), kFs, Context(107.3, 29.93), {});
   const Residual r = ComputeResidual(s, s, ResidualOptions{});
   ASSERT_GT(r.terms.size(), 10u);
   EXPECT_EQ(r.rss(), 0.0);
@@ -84,8 +87,10 @@ TEST(ResidualTest, SelfResidualIsZero) {
 // Scale-free: the same signal at 10× the gain gives the same combined residual against a third
 // signal (only the RMS error, reported apart, changes).
 TEST(ResidualTest, CombinedResidualIsScaleFree) {
-  const Signature m = ComputeSignature(Synthetic(107.3, 29.93, 1.0, 3), kFs, Context(107.3, 29.93), {});
-  const Signature t1 = ComputeSignature(Synthetic(108.0, 29.93, 1.0, 4), kFs, Context(108.0, 29.93), {});
+  const Signature m =
+      ComputeSignature(Synthetic(107.3, 29.93, 1.0, 3), kFs, Context(107.3, 29.93), {});
+  const Signature t1 =
+      ComputeSignature(Synthetic(108.0, 29.93, 1.0, 4), kFs, Context(108.0, 29.93), {});
   const Signature t10 =
       ComputeSignature(Synthetic(108.0, 29.93, 1.0, 4, 10.0), kFs, Context(108.0, 29.93), {});
   const ResidualOptions o;
@@ -114,7 +119,8 @@ TEST(OptionsTest, DefaultsAreValidAndBadValuesNamed) {
     s.Validate();
     FAIL() << "expected ConfigError";
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("SignatureOptions::num_fault_harmonics = 0"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("SignatureOptions::num_fault_harmonics = 0"),
+              std::string::npos);
   }
   ResidualOptions r;
   r.frequency_scale = -1;
@@ -145,7 +151,8 @@ TEST(EffectsTest, ContactAngleEstimateInvertsTheKinematics) {
   const double phi = 0.15;
   const auto& g = p.geometry;
   const double fr = p.operating.shaft_speed_hz;
-  const double bpfo = g.num_balls * 0.5 * (1 - g.ball_diameter_m * std::cos(phi) / g.pitch_diameter_m) * fr;
+  const double bpfo =
+      g.num_balls * 0.5 * (1 - g.ball_diameter_m * std::cos(phi) / g.pitch_diameter_m) * fr;
   Signature m;
   m.fs_hz = kFs;
   m.context.family = Family::kBpfo;

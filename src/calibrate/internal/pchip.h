@@ -15,7 +15,8 @@ inline std::vector<double> PchipSlopes(const std::vector<double>& y) {
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   const std::size_t n = y.size();
   std::vector<double> m(n, 0.0);
-  for (double v : y) if (!std::isfinite(v)) return std::vector<double>(n, kNaN);
+  for (double v : y)
+    if (!std::isfinite(v)) return std::vector<double>(n, kNaN);
   if (n < 2) return m;
   std::vector<double> d(n - 1);
   for (std::size_t k = 0; k + 1 < n; ++k) d[k] = y[k + 1] - y[k];
@@ -30,7 +31,8 @@ inline std::vector<double> PchipSlopes(const std::vector<double>& y) {
 inline double Hermite(double y0, double y1, double m0, double m1, double u) {
   if (!std::isfinite(m0) || !std::isfinite(m1)) return y0 + u * (y1 - y0);
   const double u2 = u * u, u3 = u2 * u;
-  return (2 * u3 - 3 * u2 + 1) * y0 + (u3 - 2 * u2 + u) * m0 + (-2 * u3 + 3 * u2) * y1 + (u3 - u2) * m1;
+  return (2 * u3 - 3 * u2 + 1) * y0 + (u3 - 2 * u2 + u) * m0 + (-2 * u3 + 3 * u2) * y1 +
+         (u3 - u2) * m1;
 }
 
 }  // namespace bt::calibrate::internal

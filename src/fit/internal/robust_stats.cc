@@ -29,10 +29,9 @@ double MadScale(const std::vector<double>& values) {
 double StudentT975(int dof) {
   BT_DEMAND(dof >= 1);
   // Two-sided 95 % points of Student's t (e.g. Abramowitz & Stegun Table 26.10).
-  static constexpr std::array<double, 10> kTable = {12.7062047, 4.3026527, 3.1824463,
-                                                    2.7764451,  2.5705818, 2.4469119,
-                                                    2.3646243,  2.3060041, 2.2621572,
-                                                    2.2281389};
+  static constexpr std::array<double, 10> kTable = {12.7062047, 4.3026527, 3.1824463, 2.7764451,
+                                                    2.5705818,  2.4469119, 2.3646243, 2.3060041,
+                                                    2.2621572,  2.2281389};
   if (dof <= 10) return kTable[static_cast<std::size_t>(dof - 1)];
   const double z = 1.959963984540054;  // Φ⁻¹(0.975).
   const double z2 = z * z;

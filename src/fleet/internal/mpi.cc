@@ -45,13 +45,15 @@ struct Finalizer {
 };
 
 void Check(int rc, const char* what) {
-  if (rc != MPI_SUCCESS) throw IoError(std::string("MPI ") + what + " failed (code " + std::to_string(rc) + ")");
+  if (rc != MPI_SUCCESS)
+    throw IoError(std::string("MPI ") + what + " failed (code " + std::to_string(rc) + ")");
 }
 
 void SendBytes(const std::string& bytes, int dest, int tag) {
   if (bytes.size() > static_cast<std::size_t>(std::numeric_limits<int>::max()))
     throw IoError("a row's outputs exceed 2 GiB, more than one MPI message carries");
-  Check(MPI_Send(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, dest, tag, MPI_COMM_WORLD), "send");
+  Check(MPI_Send(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, dest, tag, MPI_COMM_WORLD),
+        "send");
 }
 
 std::string ReceiveBytes(const MPI_Status& probed) {
@@ -125,7 +127,7 @@ void MpiCoordinate(const std::vector<Row>& rows, Dispenser& dispenser, LocalPool
     }
     if (!failed) {
       if (auto o = local.Pop(flag ? 0 : 2)) {
-          ++received;
+        ++received;
         try {
           commit(*o);
         } catch (...) {
@@ -161,7 +163,7 @@ void MpiServe(const RowJob& job) {
     Row row;
     row.id = j.at("id").get<std::string>();
     row.where = j.at("where").get<std::string>();
-    row.cells = j.at("cells").get<std::map<std::string, std::string>>();
+    row.cells = j.at("cells").get<std::map<std::string, std::string> >();
     SendBytes(Serialize(ExecuteRow(row, j.at("index").get<std::size_t>(), job)), 0, kResult);
   }
 }

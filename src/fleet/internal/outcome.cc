@@ -39,13 +39,14 @@ RowOutcome Failed(std::size_t index, const std::string& error, ExitCode code) {
 std::string Serialize(const RowOutcome& o) {
   json files = json::array();
   for (const auto& [name, bytes] : o.files)
-    files.push_back({{"name", name},
-                     {"bytes", json::binary(std::vector<std::uint8_t>(bytes.begin(), bytes.end()))}});
+    files.push_back(
+        {{"name", name},
+         {"bytes", json::binary(std::vector<std::uint8_t>(bytes.begin(), bytes.end()))}});
   json inputs = json::array();
   for (const auto& in : o.inputs) inputs.push_back({{"path", in.path}, {"sha256", in.sha256}});
-  const json j = {{"index", o.index},       {"ok", o.ok},         {"error", o.error},
-                  {"exit_code", o.exit_code}, {"headline", o.headline}, {"inputs", inputs},
-                  {"files", files},         {"seconds", o.seconds}};
+  const json j = {
+      {"index", o.index},       {"ok", o.ok},       {"error", o.error}, {"exit_code", o.exit_code},
+      {"headline", o.headline}, {"inputs", inputs}, {"files", files},   {"seconds", o.seconds}};
   const std::vector<std::uint8_t> cbor = json::to_cbor(j);
   return std::string(cbor.begin(), cbor.end());
 }
@@ -152,7 +153,8 @@ void LocalPool::Cancel() { state_->cancelled = true; }
 
 std::optional<RowOutcome> LocalPool::Pop(int wait_ms) {
   std::unique_lock<std::mutex> lock(state_->mutex);
-  state_->ready.wait_for(lock, std::chrono::milliseconds(wait_ms), [&] { return !state_->done.empty(); });
+  state_->ready.wait_for(lock, std::chrono::milliseconds(wait_ms),
+                         [&] { return !state_->done.empty(); });
   if (state_->done.empty()) return std::nullopt;
   RowOutcome o = std::move(state_->done.front());
   state_->done.pop_front();

@@ -18,14 +18,14 @@
 namespace bt::fleet::internal {
 
 struct RowOutcome {
-  std::size_t index = 0;                 ///< Position in the row list.
+  std::size_t index = 0;  ///< Position in the row list.
   bool ok = false;
-  std::string error;                     ///< When !ok.
-  int exit_code = 0;                     ///< When !ok (docs/errors.md).
+  std::string error;  ///< When !ok.
+  int exit_code = 0;  ///< When !ok (docs/errors.md).
   nlohmann::json headline = nlohmann::json::object();
-  std::vector<InputChecksum> inputs;     ///< Paths relative to RowInputs::base.
+  std::vector<InputChecksum> inputs;                       ///< Paths relative to RowInputs::base.
   std::vector<std::pair<std::string, std::string>> files;  ///< Relative path, bytes.
-  double seconds = 0;                    ///< Wall time of the run (progress only).
+  double seconds = 0;  ///< Wall time of the run (progress only).
 };
 
 std::string Serialize(const RowOutcome& outcome);

@@ -65,16 +65,18 @@ std::vector<SnapshotRef> ListNumberedSnapshots(
       if (!fresh) {
         const auto a = std::min(it->second.filename(), entry.path().filename());
         const auto b = std::max(it->second.filename(), entry.path().filename());
-        throw DataError("run folder '" + dir.string() + "': '" + a.string() + "' and '" + b.string() +
-                        "' both give snapshot number " + std::to_string(*n));
+        throw DataError("run folder '" + dir.string() + "': '" + a.string() + "' and '" +
+                        b.string() + "' both give snapshot number " + std::to_string(*n));
       }
     }
     refs.push_back({entry.path(), *n, 0.0});
   }
   if (ec) throw DataError("cannot list run folder '" + dir.string() + "': " + ec.message());
   if (refs.empty())
-    throw DataError("run folder '" + dir.string() + "' holds no snapshot files (" + pattern_text + ")");
-  std::sort(refs.begin(), refs.end(), [](const SnapshotRef& a, const SnapshotRef& b) { return a.index < b.index; });
+    throw DataError("run folder '" + dir.string() + "' holds no snapshot files (" + pattern_text +
+                    ")");
+  std::sort(refs.begin(), refs.end(),
+            [](const SnapshotRef& a, const SnapshotRef& b) { return a.index < b.index; });
   return refs;
 }
 
@@ -104,8 +106,8 @@ Channel MakeChannel(const std::string& name, std::vector<double>&& samples) {
 
 void WarnIfShort(Recording* r, const fs::path& file, std::size_t expected) {
   if (r->num_samples() != expected)
-    r->warnings.push_back(Quote(file) + ": " + std::to_string(r->num_samples()) + " rows, not the usual " +
-                          std::to_string(expected));
+    r->warnings.push_back(Quote(file) + ": " + std::to_string(r->num_samples()) +
+                          " rows, not the usual " + std::to_string(expected));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -152,7 +154,8 @@ class XjtuReader final : public Reader {
     for (std::size_t c = 0; c < 2; ++c) {
       const std::string got = c < t.header.size() ? Lower(std::string(t.header[c])) : "";
       std::string trimmed = got;
-      trimmed.erase(std::remove_if(trimmed.begin(), trimmed.end(), [](char ch) { return ch == ' ' || ch == '"'; }),
+      trimmed.erase(std::remove_if(trimmed.begin(), trimmed.end(),
+                                   [](char ch) { return ch == ' ' || ch == '"'; }),
                     trimmed.end());
       if (trimmed != kNames[c])
         throw DataError(Quote(file) + " line 1, column " + std::to_string(c + 1) + ": header \"" +
@@ -222,7 +225,8 @@ class FemtoReader final : public Reader {
     double previous = 0, day_offset = 0, first = 0;
     for (std::size_t i = 0; i < refs.size(); ++i) {
       const std::string line = ReadFirstLine(refs[i].path);
-      const char sep = line.find(';') != std::string::npos && line.find(',') == std::string::npos ? ';' : ',';
+      const char sep =
+          line.find(';') != std::string::npos && line.find(',') == std::string::npos ? ';' : ',';
       const auto fields = SplitFields(line, sep);
       double v[4];
       if (fields.size() != 6)
@@ -241,8 +245,9 @@ class FemtoReader final : public Reader {
         // the files are out of time order, which no ordering by file number can fix.
         const double back = previous - (clock + day_offset);
         if (back < 0.5 * kSecondsPerDay)
-          throw DataError(Quote(refs[i].path) + " line 1: time goes backwards by " + std::to_string(back) +
-                          " s from " + Quote(refs[i - 1].path) + "; snapshot times must increase with the file number");
+          throw DataError(Quote(refs[i].path) + " line 1: time goes backwards by " +
+                          std::to_string(back) + " s from " + Quote(refs[i - 1].path) +
+                          "; snapshot times must increase with the file number");
         day_offset += kSecondsPerDay;
       }
       previous = clock + day_offset;
@@ -260,7 +265,8 @@ class FemtoReader final : public Reader {
     Recording r;
     r.source_file = file.string();
     r.sample_rate_hz = options.sample_rate_hz > 0 ? options.sample_rate_hz : kFemtoRateHz;
-    r.time_s = FemtoClock(t.columns[0][0], t.columns[1][0], t.columns[2][0], t.columns[3][0], file, 1);
+    r.time_s =
+        FemtoClock(t.columns[0][0], t.columns[1][0], t.columns[2][0], t.columns[3][0], file, 1);
     r.channels.push_back(MakeChannel("horizontal", std::move(t.columns[4])));
     r.channels.push_back(MakeChannel("vertical", std::move(t.columns[5])));
     WarnIfShort(&r, file, kFemtoRows);
@@ -316,10 +322,12 @@ class ImsReader final : public Reader {
       throw DataError("run folder '" + dir.string() + "' does not exist or is not a folder");
     for (const auto& entry : fs::directory_iterator(dir, ec)) {
       if (!entry.is_regular_file(ec)) continue;
-      if (auto t = ImsTimestamp(entry.path().filename().string())) by_time.emplace(*t, entry.path());
+      if (auto t = ImsTimestamp(entry.path().filename().string()))
+        by_time.emplace(*t, entry.path());
     }
     if (by_time.empty())
-      throw DataError("run folder '" + dir.string() + "' holds no snapshot files (YYYY.MM.DD.HH.MM.SS)");
+      throw DataError("run folder '" + dir.string() +
+                      "' holds no snapshot files (YYYY.MM.DD.HH.MM.SS)");
     std::vector<SnapshotRef> refs;
     const double first = by_time.begin()->first;
     long index = 0;
@@ -340,7 +348,8 @@ class ImsReader final : public Reader {
     // The readme states no unit; "g" is the convention of the public analyses.
     WarnIfShort(&r, file, kImsRows);
     r.bearing = CatalogBearing("za2115");
-    r.condition.shaft_speed_hz = CatalogJson().at("datasets").at("ims").at("condition").at("shaft_speed_hz").get<double>();
+    r.condition.shaft_speed_hz =
+        CatalogJson().at("datasets").at("ims").at("condition").at("shaft_speed_hz").get<double>();
     SelectChannel(&r, options.channel);
     return r;
   }

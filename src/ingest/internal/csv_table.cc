@@ -42,7 +42,7 @@ constexpr std::size_t kMaxLineBytes = std::size_t{1} << 16;
 // skip from_chars' general machinery. Anything else (more digits, inf/nan, a bare sign, a
 // dangling exponent) returns nullptr and goes the from_chars way.
 [[gnu::always_inline]] inline const char* ParseSimpleDecimal(const char* p, const char* end,
-                                                            double* value) {
+                                                             double* value) {
   static constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
                                       1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
                                       1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
@@ -146,7 +146,10 @@ struct LineParser {
       SkipBlanks();
       return p < end;
     }
-    if (p < end && *p == sep) { ++p; return true; }
+    if (p < end && *p == sep) {
+      ++p;
+      return true;
+    }
     return false;
   }
 };
@@ -195,8 +198,9 @@ CsvTable ParseCsv(std::string_view text, const std::filesystem::path& file, cons
     p = nl ? nl + 1 : end;
     ++line_no;
     if (line->size() > kMaxLineBytes)
-      Fail(file, line_no, 0, "line is " + std::to_string(line->size()) + " bytes long, more than the " +
-                                 std::to_string(kMaxLineBytes) + " bytes a row can have; is this a table?");
+      Fail(file, line_no, 0,
+           "line is " + std::to_string(line->size()) + " bytes long, more than the " +
+               std::to_string(kMaxLineBytes) + " bytes a row can have; is this a table?");
     return true;
   };
   auto rest_is_blank = [&]() {
@@ -214,9 +218,10 @@ CsvTable ParseCsv(std::string_view text, const std::filesystem::path& file, cons
 
   std::string_view first;
   const char* data_start = p;
-  if (!next_line(&first) || (first.find_first_not_of(" \t") == std::string_view::npos && rest_is_blank()))
-    Fail(file, first_data_line, 0, spec.header ? "header only: the file has no data rows"
-                                                : "the file has no data rows");
+  if (!next_line(&first) ||
+      (first.find_first_not_of(" \t") == std::string_view::npos && rest_is_blank()))
+    Fail(file, first_data_line, 0,
+         spec.header ? "header only: the file has no data rows" : "the file has no data rows");
   p = data_start;
   --line_no;
   table.separator = PickSeparator(first, spec);
@@ -242,16 +247,19 @@ CsvTable ParseCsv(std::string_view text, const std::filesystem::path& file, cons
     } while (lp.MoreFields());
   }
   if (!spec.allowed_columns.empty() &&
-      std::find(spec.allowed_columns.begin(), spec.allowed_columns.end(), ncols) == spec.allowed_columns.end()) {
-    Fail(file, first_data_line, 0, "found " + std::to_string(ncols) + " columns, expected " +
-                                       AllowedText(spec.allowed_columns));
+      std::find(spec.allowed_columns.begin(), spec.allowed_columns.end(), ncols) ==
+          spec.allowed_columns.end()) {
+    Fail(file, first_data_line, 0,
+         "found " + std::to_string(ncols) + " columns, expected " +
+             AllowedText(spec.allowed_columns));
   }
   if (max_lines > spec.max_rows + 1) {
     // Tolerate one trailing newline; anything beyond max_rows rows is refused outright.
     std::size_t rows = max_lines - (text.back() == '\n' ? 1 : 0);
     if (rows > spec.max_rows)
-      Fail(file, 0, 0, "has " + std::to_string(rows) + " rows, more than ReadOptions::max_rows = " +
-                           std::to_string(spec.max_rows));
+      Fail(file, 0, 0,
+           "has " + std::to_string(rows) +
+               " rows, more than ReadOptions::max_rows = " + std::to_string(spec.max_rows));
   }
 
   table.columns.assign(ncols, {});
@@ -271,19 +279,17 @@ CsvTable ParseCsv(std::string_view text, const std::filesystem::path& file, cons
         Fail(file, line_no, col + 1, "too many columns: expected " + std::to_string(ncols));
       }
       if (!lp.Next(&v, &cell)) {
-        if (cell.empty())
-          Fail(file, line_no, col + 1, "empty cell");
+        if (cell.empty()) Fail(file, line_no, col + 1, "empty cell");
         Fail(file, line_no, col + 1, "non-numeric value \"" + Printable(cell) + "\"");
       }
-      if (!std::isfinite(v))
-        Fail(file, line_no, col + 1, "value is not finite (NaN or Inf)");
+      if (!std::isfinite(v)) Fail(file, line_no, col + 1, "value is not finite (NaN or Inf)");
       table.columns[col].push_back(v);
       ++col;
       if (!lp.MoreFields()) break;
     }
     if (col != ncols)
-      Fail(file, line_no, col, "found " + std::to_string(col) + " columns, expected " +
-                                   std::to_string(ncols));
+      Fail(file, line_no, col,
+           "found " + std::to_string(col) + " columns, expected " + std::to_string(ncols));
   }
   return table;
 }

@@ -17,15 +17,15 @@ struct CsvSpec {
   /// Accepted separators; the first one found on the first data line is used for the file.
   /// Ignored when `whitespace` is set.
   std::string separators = ",";
-  bool whitespace = false;        ///< Fields separated by runs of blanks and tabs (IMS).
-  bool header = false;            ///< The first line names the columns.
+  bool whitespace = false;                   ///< Fields separated by runs of blanks and tabs (IMS).
+  bool header = false;                       ///< The first line names the columns.
   std::vector<std::size_t> allowed_columns;  ///< Empty = any count, fixed by the first row.
   std::size_t max_rows = 50'000'000;
 };
 
 struct CsvTable {
-  std::vector<std::string> header;              ///< Empty unless CsvSpec::header.
-  std::vector<std::vector<double>> columns;     ///< columns[c][row].
+  std::vector<std::string> header;           ///< Empty unless CsvSpec::header.
+  std::vector<std::vector<double>> columns;  ///< columns[c][row].
   char separator = ',';
   std::size_t rows() const { return columns.empty() ? 0 : columns.front().size(); }
 };

@@ -57,11 +57,25 @@ constexpr std::size_t kMaxInflatedBytes = std::size_t{1} << 30;
 
 std::size_t MiTypeSize(std::uint32_t type) {
   switch (type) {
-    case 1: case 2: case 16: return 1;       // miINT8, miUINT8, miUTF8
-    case 3: case 4: case 17: return 2;       // miINT16, miUINT16, miUTF16
-    case 5: case 6: case 7: case 18: return 4;  // miINT32, miUINT32, miSINGLE, miUTF32
-    case 9: case 12: case 13: return 8;      // miDOUBLE, miINT64, miUINT64
-    default: return 0;
+    case 1:
+    case 2:
+    case 16:
+      return 1;  // miINT8, miUINT8, miUTF8
+    case 3:
+    case 4:
+    case 17:
+      return 2;  // miINT16, miUINT16, miUTF16
+    case 5:
+    case 6:
+    case 7:
+    case 18:
+      return 4;  // miINT32, miUINT32, miSINGLE, miUTF32
+    case 9:
+    case 12:
+    case 13:
+      return 8;  // miDOUBLE, miINT64, miUINT64
+    default:
+      return 0;
   }
 }
 
@@ -127,7 +141,8 @@ class MatTreeCheck {
     z_stream z{};
     if (inflateInit(&z) != Z_OK) Fail(where, "cannot be decompressed (zlib init failed)");
     z.next_in = const_cast<Bytef*>(e.data);
-    z.avail_in = static_cast<uInt>(std::min<std::uint64_t>(e.nbytes, std::numeric_limits<uInt>::max()));
+    z.avail_in =
+        static_cast<uInt>(std::min<std::uint64_t>(e.nbytes, std::numeric_limits<uInt>::max()));
     std::string out;
     int rc = Z_OK;
     while (rc == Z_OK) {
@@ -145,7 +160,8 @@ class MatTreeCheck {
     }
     inflateEnd(&z);
     if (rc != Z_STREAM_END && rc != Z_BUF_ERROR)
-      Fail(where, "holds corrupt compressed data (zlib: " + std::string(z.msg ? z.msg : "error") + ")");
+      Fail(where,
+           "holds corrupt compressed data (zlib: " + std::string(z.msg ? z.msg : "error") + ")");
     return out;
   }
 
@@ -174,8 +190,9 @@ class MatTreeCheck {
       // Sparse: dims are the logical size, not storage. matio sizes ir/data from nzmax (the
       // second word of the flags); every sub-element must also fit its parent.
       const std::uint32_t nzmax = Le32(flags.data + 4);
-      if (nzmax > LeftOf(p, end) / 4) Fail(where, "declares nzmax = " + std::to_string(nzmax) +
-                                                    " but holds only " + std::to_string(LeftOf(p, end)) + " bytes");
+      if (nzmax > LeftOf(p, end) / 4)
+        Fail(where, "declares nzmax = " + std::to_string(nzmax) + " but holds only " +
+                        std::to_string(LeftOf(p, end)) + " bytes");
       for (MatElement part; p < end;)
         if (!Next(&p, end, &part)) Fail(where, "has a sub-element that does not fit the variable");
       return;
@@ -193,8 +210,8 @@ class MatTreeCheck {
     }
     const auto left = [&] { return static_cast<std::uint64_t>(end - p); };
     auto too_big = [&](const std::string& what) {
-      Fail(where, "declares " + shape + " = " + std::to_string(nelems) + " elements but holds only " + what +
-                      " (corrupt header or truncated file)");
+      Fail(where, "declares " + shape + " = " + std::to_string(nelems) +
+                      " elements but holds only " + what + " (corrupt header or truncated file)");
     };
     if (mx_class == 4 || (mx_class >= 6 && mx_class <= 15)) {  // char and numeric
       for (int part = 0; part < (complex ? 2 : 1); ++part) {
@@ -235,8 +252,8 @@ class MatTreeCheck {
       }
     }
     const std::uint64_t per = cell_like ? 1 : fields.size();
-    if (nelems > left() / 8 / per) too_big(std::to_string(left()) + " bytes for its " +
-                                          (cell_like ? "cells" : "fields"));
+    if (nelems > left() / 8 / per)
+      too_big(std::to_string(left()) + " bytes for its " + (cell_like ? "cells" : "fields"));
     for (std::uint64_t i = 0; i < nelems; ++i) {
       for (std::uint64_t f = 0; f < per; ++f) {
         const std::string child = var + (nelems > 1 ? "(" + std::to_string(i + 1) + ")" : "") +
@@ -268,7 +285,8 @@ void CheckHeaderAndLength(const std::filesystem::path& file) {
   const std::string text(reinterpret_cast<const char*>(head), got);
   if (text.rfind("\x89HDF\r\n\x1a\n", 0) == 0 || text.find("MATLAB 7.3") != std::string::npos ||
       (got == 128 && head[124] == 0x00 && head[125] == 0x02))
-    throw DataError(Quote(file) + " is a MATLAB v7.3 (HDF5) file, which this build cannot read; "
+    throw DataError(Quote(file) +
+                    " is a MATLAB v7.3 (HDF5) file, which this build cannot read; "
                     "re-save it in MATLAB with save(..., '-v7') or convert it with "
                     "scipy/h5py");
   if (got < 128 || text.rfind("MATLAB", 0) != 0)
@@ -322,23 +340,40 @@ std::size_t NumElements(const matvar_t* var) {
 
 const char* MatClassName(const matvar_t* var) {
   switch (var->class_type) {
-    case MAT_C_EMPTY: return "empty";
-    case MAT_C_CELL: return "cell";
-    case MAT_C_STRUCT: return "struct";
-    case MAT_C_OBJECT: return "object";
-    case MAT_C_CHAR: return "char";
-    case MAT_C_SPARSE: return "sparse";
-    case MAT_C_DOUBLE: return "double";
-    case MAT_C_SINGLE: return "single";
-    case MAT_C_INT8: return "int8";
-    case MAT_C_UINT8: return "uint8";
-    case MAT_C_INT16: return "int16";
-    case MAT_C_UINT16: return "uint16";
-    case MAT_C_INT32: return "int32";
-    case MAT_C_UINT32: return "uint32";
-    case MAT_C_INT64: return "int64";
-    case MAT_C_UINT64: return "uint64";
-    default: return "unknown";
+    case MAT_C_EMPTY:
+      return "empty";
+    case MAT_C_CELL:
+      return "cell";
+    case MAT_C_STRUCT:
+      return "struct";
+    case MAT_C_OBJECT:
+      return "object";
+    case MAT_C_CHAR:
+      return "char";
+    case MAT_C_SPARSE:
+      return "sparse";
+    case MAT_C_DOUBLE:
+      return "double";
+    case MAT_C_SINGLE:
+      return "single";
+    case MAT_C_INT8:
+      return "int8";
+    case MAT_C_UINT8:
+      return "uint8";
+    case MAT_C_INT16:
+      return "int16";
+    case MAT_C_UINT16:
+      return "uint16";
+    case MAT_C_INT32:
+      return "int32";
+    case MAT_C_UINT32:
+      return "uint32";
+    case MAT_C_INT64:
+      return "int64";
+    case MAT_C_UINT64:
+      return "uint64";
+    default:
+      return "unknown";
   }
 }
 
@@ -369,7 +404,8 @@ MatFile MatFile::OpenRead(const std::filesystem::path& file) {
 
 MatFile MatFile::Create(const std::filesystem::path& file) {
   InstallMatioLog();
-  mat_t* mat = Mat_CreateVer(file.c_str(), "MATLAB 5.0 MAT-file, written by bearingtwin", MAT_FT_MAT5);
+  mat_t* mat =
+      Mat_CreateVer(file.c_str(), "MATLAB 5.0 MAT-file, written by bearingtwin", MAT_FT_MAT5);
   if (mat == nullptr) throw IoError("cannot create " + Quote(file) + MatioDetail());
   return MatFile(file, mat);
 }
@@ -408,21 +444,41 @@ std::vector<double> ToDoubleVector(const matvar_t* var, const std::filesystem::p
     throw DataError(where + " has shape " + MatDims(var) + "; expected a vector (n x 1)");
   if (n == 0) throw DataError(where + " is empty (" + MatDims(var) + ")");
   if (n > max_rows)
-    throw DataError(where + " has " + std::to_string(n) + " samples, more than ReadOptions::max_rows = " +
-                    std::to_string(max_rows));
+    throw DataError(where + " has " + std::to_string(n) +
+                    " samples, more than ReadOptions::max_rows = " + std::to_string(max_rows));
   if (var->data == nullptr) throw DataError(where + " has no data (truncated file?)");
   std::vector<double> out;
   switch (var->class_type) {
-    case MAT_C_DOUBLE: Convert<double>(var->data, n, &out); break;
-    case MAT_C_SINGLE: Convert<float>(var->data, n, &out); break;
-    case MAT_C_INT8: Convert<std::int8_t>(var->data, n, &out); break;
-    case MAT_C_UINT8: Convert<std::uint8_t>(var->data, n, &out); break;
-    case MAT_C_INT16: Convert<std::int16_t>(var->data, n, &out); break;
-    case MAT_C_UINT16: Convert<std::uint16_t>(var->data, n, &out); break;
-    case MAT_C_INT32: Convert<std::int32_t>(var->data, n, &out); break;
-    case MAT_C_UINT32: Convert<std::uint32_t>(var->data, n, &out); break;
-    case MAT_C_INT64: Convert<std::int64_t>(var->data, n, &out); break;
-    case MAT_C_UINT64: Convert<std::uint64_t>(var->data, n, &out); break;
+    case MAT_C_DOUBLE:
+      Convert<double>(var->data, n, &out);
+      break;
+    case MAT_C_SINGLE:
+      Convert<float>(var->data, n, &out);
+      break;
+    case MAT_C_INT8:
+      Convert<std::int8_t>(var->data, n, &out);
+      break;
+    case MAT_C_UINT8:
+      Convert<std::uint8_t>(var->data, n, &out);
+      break;
+    case MAT_C_INT16:
+      Convert<std::int16_t>(var->data, n, &out);
+      break;
+    case MAT_C_UINT16:
+      Convert<std::uint16_t>(var->data, n, &out);
+      break;
+    case MAT_C_INT32:
+      Convert<std::int32_t>(var->data, n, &out);
+      break;
+    case MAT_C_UINT32:
+      Convert<std::uint32_t>(var->data, n, &out);
+      break;
+    case MAT_C_INT64:
+      Convert<std::int64_t>(var->data, n, &out);
+      break;
+    case MAT_C_UINT64:
+      Convert<std::uint64_t>(var->data, n, &out);
+      break;
     default:
       throw DataError(where + " is of class " + MatClassName(var) + "; expected numeric samples");
   }
@@ -439,7 +495,8 @@ double ToScalar(const matvar_t* var, const std::filesystem::path& file, const st
   return ToDoubleVector(var, file, what, 1).front();
 }
 
-std::string ToString(const matvar_t* var, const std::filesystem::path& file, const std::string& what) {
+std::string ToString(const matvar_t* var, const std::filesystem::path& file,
+                     const std::string& what) {
   const std::string where = Quote(file) + ": variable '" + what + "'";
   if (var == nullptr) throw DataError(where + " is missing");
   if (var->class_type != MAT_C_CHAR)

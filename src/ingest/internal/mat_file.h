@@ -17,7 +17,9 @@
 namespace bt::ingest::internal {
 
 struct MatVarDeleter {
-  void operator()(matvar_t* v) const { if (v) Mat_VarFree(v); }
+  void operator()(matvar_t* v) const {
+    if (v) Mat_VarFree(v);
+  }
 };
 using MatVarPtr = std::unique_ptr<matvar_t, MatVarDeleter>;
 
@@ -40,7 +42,9 @@ class MatFile {
 
  private:
   struct MatCloser {
-    void operator()(mat_t* m) const { if (m) Mat_Close(m); }
+    void operator()(mat_t* m) const {
+      if (m) Mat_Close(m);
+    }
   };
   MatFile(std::filesystem::path path, mat_t* mat) : path_(std::move(path)), mat_(mat) {}
 
@@ -58,7 +62,8 @@ std::vector<double> ToDoubleVector(const matvar_t* var, const std::filesystem::p
 /// A real numeric scalar (1×1). DataError as above.
 double ToScalar(const matvar_t* var, const std::filesystem::path& file, const std::string& what);
 /// A char array as a string. DataError naming the variable if it is not a char array.
-std::string ToString(const matvar_t* var, const std::filesystem::path& file, const std::string& what);
+std::string ToString(const matvar_t* var, const std::filesystem::path& file,
+                     const std::string& what);
 /// "double", "struct", ... for messages.
 const char* MatClassName(const matvar_t* var);
 /// "3x1" for messages.

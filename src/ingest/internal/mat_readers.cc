@@ -69,14 +69,20 @@ class CwruReader final : public Reader {
     } else if (sets.size() == 1) {
       number = sets.begin()->first;
       if (file_number)
-        r.warnings.push_back(Quote(file) + ": no " + CwruPrefix(*file_number) + "_*_time variables; using the "
-                             "only consistent set " + CwruPrefix(number) + " (CWRU quirk, e.g. 174.mat)");
+        r.warnings.push_back(Quote(file) + ": no " + CwruPrefix(*file_number) +
+                             "_*_time variables; using the "
+                             "only consistent set " +
+                             CwruPrefix(number) + " (CWRU quirk, e.g. 174.mat)");
     } else if (sets.empty()) {
-      throw DataError(Quote(file) + ": no variable X<nnn>_DE_time, X<nnn>_FE_time or X<nnn>_BA_time "
-                      "(variables: " + all + ")");
+      throw DataError(Quote(file) +
+                      ": no variable X<nnn>_DE_time, X<nnn>_FE_time or X<nnn>_BA_time "
+                      "(variables: " +
+                      all + ")");
     } else {
-      throw DataError(Quote(file) + ": several variable sets (" + all + ") and none named after the file" +
-                      (file_number ? " (" + CwruPrefix(*file_number) + ")" : std::string(" (no number in the file name)")));
+      throw DataError(Quote(file) + ": several variable sets (" + all +
+                      ") and none named after the file" +
+                      (file_number ? " (" + CwruPrefix(*file_number) + ")"
+                                   : std::string(" (no number in the file name)")));
     }
     const std::string prefix = CwruPrefix(number);
     std::size_t length = 0;
@@ -94,29 +100,33 @@ class CwruReader final : public Reader {
         length = c.samples.size();
         first_var = var;
       } else if (c.samples.size() != length) {
-        throw DataError(Quote(file) + ": variable '" + var + "' has " + std::to_string(c.samples.size()) +
-                        " samples but '" + first_var + "' has " + std::to_string(length));
+        throw DataError(Quote(file) + ": variable '" + var + "' has " +
+                        std::to_string(c.samples.size()) + " samples but '" + first_var + "' has " +
+                        std::to_string(length));
       }
       r.channels.push_back(std::move(c));
     }
     if (r.channels.empty())
-      throw DataError(Quote(file) + ": no variable '" + prefix + "_" + options.channel + "_time' (variables: " +
-                      all + ")");
+      throw DataError(Quote(file) + ": no variable '" + prefix + "_" + options.channel +
+                      "_time' (variables: " + all + ")");
 
     const nlohmann::json* rec = CwruRecord(file_number);
     if (const std::string rpm_var = prefix + "RPM"; mat.Has(rpm_var)) {
       const MatVarPtr v = mat.Read(rpm_var);
       const double rpm = ToScalar(v.get(), file, rpm_var);
-      if (!(rpm > 0)) throw DataError(Quote(file) + ": variable '" + rpm_var + "' = " + std::to_string(rpm) +
-                                      "; expected a speed > 0 rpm");
+      if (!(rpm > 0))
+        throw DataError(Quote(file) + ": variable '" + rpm_var + "' = " + std::to_string(rpm) +
+                        "; expected a speed > 0 rpm");
       r.condition.shaft_speed_hz = rpm / 60.0;
     } else if (rec) {
       const double rpm = rec->at("nominal_rpm").get<double>();
       r.condition.shaft_speed_hz = rpm / 60.0;
-      r.warnings.push_back(Quote(file) + ": no variable '" + rpm_var + "'; using the catalog's nominal " +
+      r.warnings.push_back(Quote(file) + ": no variable '" + rpm_var +
+                           "'; using the catalog's nominal " +
                            std::to_string(static_cast<long>(rpm)) + " rpm");
     } else {
-      r.warnings.push_back(Quote(file) + ": no variable '" + rpm_var + "' and record not in the catalog; "
+      r.warnings.push_back(Quote(file) + ": no variable '" + rpm_var +
+                           "' and record not in the catalog; "
                            "shaft speed unknown");
     }
 
@@ -159,15 +169,17 @@ std::size_t NumElements(const matvar_t* v) {
 std::string FieldNames(matvar_t* v) {
   std::string s;
   char* const* names = Mat_VarGetStructFieldnames(v);
-  for (unsigned i = 0; names && i < Mat_VarGetNumberOfFields(v); ++i) s += (i ? ", " : "") + std::string(names[i]);
+  for (unsigned i = 0; names && i < Mat_VarGetNumberOfFields(v); ++i)
+    s += (i ? ", " : "") + std::string(names[i]);
   return s;
 }
 
-matvar_t* Field(matvar_t* st, const char* field, std::size_t index, const fs::path& file, const std::string& what) {
+matvar_t* Field(matvar_t* st, const char* field, std::size_t index, const fs::path& file,
+                const std::string& what) {
   matvar_t* f = Mat_VarGetStructFieldByName(st, field, index);
   if (f == nullptr)
-    throw DataError(Quote(file) + ": variable '" + what + "' has no field '" + field + "' (fields: " +
-                    FieldNames(st) + ")");
+    throw DataError(Quote(file) + ": variable '" + what + "' has no field '" + field +
+                    "' (fields: " + FieldNames(st) + ")");
   return f;
 }
 
@@ -181,7 +193,8 @@ struct PaderbornName {
   std::string code;
 };
 std::optional<PaderbornName> ParsePaderbornName(const std::string& stem) {
-  if (stem.size() < 16 || stem[0] != 'N' || stem[3] != '_' || stem[8] != 'F' || stem[11] != '_') return std::nullopt;
+  if (stem.size() < 16 || stem[0] != 'N' || stem[3] != '_' || stem[8] != 'F' || stem[11] != '_')
+    return std::nullopt;
   const auto speed = WholeNumber(stem.substr(1, 2));
   const auto force = WholeNumber(stem.substr(9, 2));
   const auto last = stem.rfind('_');
@@ -201,19 +214,23 @@ class PaderbornReader final : public Reader {
     std::string top_name = file.stem().string();
     if (!mat.Has(top_name)) {
       if (mat.variable_names().size() != 1)
-        throw DataError(Quote(file) + ": no variable '" + top_name + "' named after the file; variables: " +
-                        std::to_string(mat.variable_names().size()));
+        throw DataError(
+            Quote(file) + ": no variable '" + top_name +
+            "' named after the file; variables: " + std::to_string(mat.variable_names().size()));
       top_name = mat.variable_names().front();
-      r.warnings.push_back(Quote(file) + ": the struct is named '" + top_name + "', not after the file");
+      r.warnings.push_back(Quote(file) + ": the struct is named '" + top_name +
+                           "', not after the file");
     }
     const MatVarPtr top = mat.Read(top_name);
     if (top->class_type != MAT_C_STRUCT || NumElements(top.get()) != 1)
-      throw DataError(Quote(file) + ": variable '" + top_name + "' is a " + MatClassName(top.get()) + " " +
-                      MatDims(top.get()) + "; expected a 1x1 struct with fields Info, X, Y, Description");
+      throw DataError(Quote(file) + ": variable '" + top_name + "' is a " +
+                      MatClassName(top.get()) + " " + MatDims(top.get()) +
+                      "; expected a 1x1 struct with fields Info, X, Y, Description");
     matvar_t* y = Field(top.get(), "Y", 0, file, top_name);
     const std::string y_name = top_name + ".Y";
     if (y->class_type != MAT_C_STRUCT)
-      throw DataError(Quote(file) + ": variable '" + y_name + "' is a " + MatClassName(y) + "; expected a struct array");
+      throw DataError(Quote(file) + ": variable '" + y_name + "' is a " + MatClassName(y) +
+                      "; expected a struct array");
     std::map<std::string, std::size_t> by_name;
     std::string names;
     for (std::size_t i = 0; i < NumElements(y); ++i) {
@@ -236,20 +253,22 @@ class PaderbornReader final : public Reader {
     for (const char* ch : kPaderbornChannels) {
       if (!options.channel.empty() && options.channel != ch) continue;
       if (!by_name.count(ch))
-        throw DataError(Quote(file) + ": variable '" + y_name + "' has no element with Name '" + ch +
-                        "' (names: " + names + ")");
+        throw DataError(Quote(file) + ": variable '" + y_name + "' has no element with Name '" +
+                        ch + "' (names: " + names + ")");
       Channel c;
       c.name = ch;
       c.samples = data_of(ch);
       c.unit = unit_of(ch);
       if (c.unit.empty()) {
         c.unit = c.name == "vibration_1" ? "g" : "A";
-        r.warnings.push_back(Quote(file) + ": channel '" + c.name + "' has no Unit; assuming " + c.unit);
+        r.warnings.push_back(Quote(file) + ": channel '" + c.name + "' has no Unit; assuming " +
+                             c.unit);
       }
       r.channels.push_back(std::move(c));
     }
     if (r.channels.empty())
-      throw DataError(Quote(file) + ": no channel '" + options.channel + "'; channels: vibration_1, "
+      throw DataError(Quote(file) + ": no channel '" + options.channel +
+                      "'; channels: vibration_1, "
                       "phase_current_1, phase_current_2");
     // The 64 kHz channels can differ by a few samples; keep the common part.
     std::size_t shortest = r.channels.front().samples.size();
@@ -269,11 +288,13 @@ class PaderbornReader final : public Reader {
       const double mean = Mean(data_of("speed"));
       std::string unit = unit_of("speed");
       for (auto& ch : unit) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-      r.condition.shaft_speed_hz = (unit == "hz" || unit == "1/s") ? mean : mean / 60.0;  // rpm by default.
+      r.condition.shaft_speed_hz =
+          (unit == "hz" || unit == "1/s") ? mean : mean / 60.0;  // rpm by default.
     }
     if (!(r.condition.shaft_speed_hz > 0) && parsed) {
       r.condition.shaft_speed_hz = parsed->rpm / 60.0;
-      r.warnings.push_back(Quote(file) + ": no usable 'speed' channel; using the nominal speed of the file name");
+      r.warnings.push_back(Quote(file) +
+                           ": no usable 'speed' channel; using the nominal speed of the file name");
     }
     if (by_name.count("force")) {
       std::string unit = unit_of("force");
@@ -281,7 +302,8 @@ class PaderbornReader final : public Reader {
     }
     if (!(r.condition.radial_load_n > 0) && parsed) {
       r.condition.radial_load_n = parsed->force_n;
-      r.warnings.push_back(Quote(file) + ": no usable 'force' channel; using the nominal force of the file name");
+      r.warnings.push_back(Quote(file) +
+                           ": no usable 'force' channel; using the nominal force of the file name");
     }
     if (parsed) {
       const auto& codes = CatalogJson().at("datasets").at("paderborn").at("bearings");

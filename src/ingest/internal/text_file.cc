@@ -14,17 +14,22 @@ namespace bt::ingest::internal {
 namespace {
 
 struct FdCloser {
-  void operator()(int* fd) const { if (fd && *fd >= 0) ::close(*fd); delete fd; }
+  void operator()(int* fd) const {
+    if (fd && *fd >= 0) ::close(*fd);
+    delete fd;
+  }
 };
 
 std::string Quote(const std::filesystem::path& file) { return "'" + file.string() + "'"; }
 
 void CheckEncoding(const std::filesystem::path& file, std::string_view bytes) {
   auto starts = [&](std::string_view prefix) { return bytes.substr(0, prefix.size()) == prefix; };
-  if (starts(std::string_view("\xFF\xFE\x00\x00", 4)) || starts(std::string_view("\x00\x00\xFE\xFF", 4)))
+  if (starts(std::string_view("\xFF\xFE\x00\x00", 4)) ||
+      starts(std::string_view("\x00\x00\xFE\xFF", 4)))
     throw DataError(Quote(file) + " is UTF-32 encoded; convert it to UTF-8 or ASCII");
   if (starts("\xFF\xFE") || starts("\xFE\xFF"))
-    throw DataError(Quote(file) + " is UTF-16 encoded (byte-order mark); convert it to UTF-8 or "
+    throw DataError(Quote(file) +
+                    " is UTF-16 encoded (byte-order mark); convert it to UTF-8 or "
                     "ASCII, e.g. iconv -f UTF-16 -t UTF-8");
   // A NUL byte never occurs in text; in the first bytes it means UTF-16 without BOM or binary.
   const std::size_t probe = std::min<std::size_t>(bytes.size(), 4096);
@@ -47,7 +52,8 @@ std::string ReadTextFile(const std::filesystem::path& file, std::size_t max_byte
   std::unique_ptr<int, FdCloser> fd(new int(::open(file.c_str(), O_RDONLY | O_CLOEXEC)));
   if (*fd < 0) throw DataError("cannot open " + Quote(file) + ": " + std::strerror(errno));
   struct stat st {};
-  if (::fstat(*fd, &st) != 0) throw DataError("cannot stat " + Quote(file) + ": " + std::strerror(errno));
+  if (::fstat(*fd, &st) != 0)
+    throw DataError("cannot stat " + Quote(file) + ": " + std::strerror(errno));
   if (S_ISDIR(st.st_mode)) throw DataError(Quote(file) + " is a folder, not a file");
   if (st.st_size == 0) throw DataError(Quote(file) + " is empty (0 bytes)");
   if (static_cast<std::size_t>(st.st_size) > max_bytes)

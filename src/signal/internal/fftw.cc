@@ -122,7 +122,8 @@ void ForwardReal(const RealBuffer& in, std::size_t n, ComplexBuffer& out) {
 void ForwardComplex(const ComplexBuffer& in, std::size_t n, ComplexBuffer& out) {
   BT_DEMAND(n > 0 && in.size() >= n && out.size() >= n && in.data() != out.data());
   WithPlan(Kind::kForward, n, [&](fftw_plan p) {
-    fftw_execute_dft(p, reinterpret_cast<fftw_complex*>(const_cast<std::complex<double>*>(in.data())),
+    fftw_execute_dft(p,
+                     reinterpret_cast<fftw_complex*>(const_cast<std::complex<double>*>(in.data())),
                      reinterpret_cast<fftw_complex*>(out.data()));
   });
 }
@@ -130,7 +131,8 @@ void ForwardComplex(const ComplexBuffer& in, std::size_t n, ComplexBuffer& out) 
 void BackwardComplex(const ComplexBuffer& in, std::size_t n, ComplexBuffer& out) {
   BT_DEMAND(n > 0 && in.size() >= n && out.size() >= n && in.data() != out.data());
   WithPlan(Kind::kBackward, n, [&](fftw_plan p) {
-    fftw_execute_dft(p, reinterpret_cast<fftw_complex*>(const_cast<std::complex<double>*>(in.data())),
+    fftw_execute_dft(p,
+                     reinterpret_cast<fftw_complex*>(const_cast<std::complex<double>*>(in.data())),
                      reinterpret_cast<fftw_complex*>(out.data()));
   });
 }

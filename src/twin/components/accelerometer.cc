@@ -45,8 +45,7 @@ void Accelerometer::CalcSampled(const SampledContext& context,
   const int taps = FilterTaps(cutoff_fraction_, m);
   const int half = (taps - 1) / 2;
   // Cutoff midway through the transition band.
-  const std::vector<double> h =
-      internal::DesignLowPass(0.5 * (cutoff_fraction_ + 0.5) / m, taps);
+  const std::vector<double> h = internal::DesignLowPass(0.5 * (cutoff_fraction_ + 0.5) / m, taps);
 
   const double* a = acc.values.data();
 

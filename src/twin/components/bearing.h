@@ -67,8 +67,7 @@ class Bearing final : public Component {
   void CalcContinuous(double t, const double* x, const double* const* inputs,
                       double* const* outputs, double* xdot) const override;
   int num_roots() const override { return num_roots_; }
-  void CalcRoots(double t, const double* x, const double* const* inputs,
-                 double* g) const override;
+  void CalcRoots(double t, const double* x, const double* const* inputs, double* g) const override;
 
  private:
   // x' for the 10 mechanical states from (f, F, x). The hot path.

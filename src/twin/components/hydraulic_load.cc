@@ -25,9 +25,8 @@ double HydraulicLoad::RadialLoadN(double t) const {
   return radial_load_n_;
 }
 
-void HydraulicLoad::CalcContinuous(double t, const double* /*x*/,
-                                   const double* const* /*inputs*/, double* const* outputs,
-                                   double* /*xdot*/) const {
+void HydraulicLoad::CalcContinuous(double t, const double* /*x*/, const double* const* /*inputs*/,
+                                   double* const* outputs, double* /*xdot*/) const {
   outputs[0][0] = RadialLoadN(t);
 }
 

@@ -10,8 +10,8 @@ const InputPort& Component::GetInputPort(const std::string& name) const {
     if (p->name() == name) return *p;
     known += (known.empty() ? "" : ", ") + p->name();
   }
-  throw ConfigError("component '" + name_ + "' has no input port '" + name + "' (inputs: " +
-                    known + ")");
+  throw ConfigError("component '" + name_ + "' has no input port '" + name + "' (inputs: " + known +
+                    ")");
 }
 
 const OutputPort& Component::GetOutputPort(const std::string& name) const {
@@ -20,13 +20,14 @@ const OutputPort& Component::GetOutputPort(const std::string& name) const {
     if (p->name() == name) return *p;
     known += (known.empty() ? "" : ", ") + p->name();
   }
-  throw ConfigError("component '" + name_ + "' has no output port '" + name + "' (outputs: " +
-                    known + ")");
+  throw ConfigError("component '" + name_ + "' has no output port '" + name +
+                    "' (outputs: " + known + ")");
 }
 
 const InputPort& Component::DeclareInputPort(const std::string& name, int size, PortRate rate) {
   BT_DEMAND(size > 0);
-  inputs_.push_back(std::make_unique<InputPort>(this, num_input_ports(), PortSpec{name, size, rate}));
+  inputs_.push_back(
+      std::make_unique<InputPort>(this, num_input_ports(), PortSpec{name, size, rate}));
   return *inputs_.back();
 }
 

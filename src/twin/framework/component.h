@@ -25,8 +25,8 @@ struct Stream {
 
 /// What sampled components know about the run.
 struct SampledContext {
-  double output_rate_hz = 0;   ///< fs.
-  double internal_rate_hz = 0; ///< fs · decimation, the rate continuous ports are sampled at.
+  double output_rate_hz = 0;    ///< fs.
+  double internal_rate_hz = 0;  ///< fs · decimation, the rate continuous ports are sampled at.
   int decimation = 1;
   long num_output_samples = 0;
   std::uint64_t seed = 0;

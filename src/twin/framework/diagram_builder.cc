@@ -78,8 +78,9 @@ std::unique_ptr<Diagram> DiagramBuilder::Build() {
   // The first Build() hands the components to its diagram; a second one would silently return
   // an empty diagram that integrates nothing.
   if (built_) {
-    throw ConfigError("DiagramBuilder::Build: called twice; the first diagram owns the "
-                      "components (use a new builder for a second diagram)");
+    throw ConfigError(
+        "DiagramBuilder::Build: called twice; the first diagram owns the "
+        "components (use a new builder for a second diagram)");
   }
   for (const auto& c : components_) {
     for (int i = 0; i < c->num_input_ports(); ++i) {
@@ -139,7 +140,8 @@ std::unique_ptr<Diagram> DiagramBuilder::Build() {
         }
       }
       if (!progressed) {
-        throw ConfigError("DiagramBuilder::Build: algebraic loop " + DescribeLoop(pending, sampled));
+        throw ConfigError("DiagramBuilder::Build: algebraic loop " +
+                          DescribeLoop(pending, sampled));
       }
     }
     return result;
@@ -216,8 +218,7 @@ int Diagram::state_offset(const Component& component) const {
 void Diagram::GatherInputs(const ContinuousEntry& e, const double* xdot, const double* scratch,
                            const double** in) const {
   for (std::size_t i = 0; i < e.inputs.size(); ++i) {
-    in[i] = e.inputs[i].from_derivative ? xdot + e.inputs[i].offset
-                                        : scratch + e.inputs[i].offset;
+    in[i] = e.inputs[i].from_derivative ? xdot + e.inputs[i].offset : scratch + e.inputs[i].offset;
   }
 }
 

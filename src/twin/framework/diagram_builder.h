@@ -8,8 +8,8 @@
 #pragma once
 
 #include <map>
-#include <string>
 #include <memory>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -73,8 +73,8 @@ class Diagram final : public OdeSystem {
                     const double** in) const;
 
   std::vector<std::unique_ptr<Component>> components_;
-  std::vector<ContinuousEntry> continuous_;      // Topological order.
-  std::vector<const Component*> sampled_;        // Topological order.
+  std::vector<ContinuousEntry> continuous_;  // Topological order.
+  std::vector<const Component*> sampled_;    // Topological order.
   std::map<const InputPort*, const OutputPort*> connections_;
   std::map<const OutputPort*, int> port_value_offset_;
   std::vector<const OutputPort*> recorded_ports_;

@@ -39,7 +39,9 @@ class InputPort {
 class OutputPort {
  public:
   OutputPort(const Component* owner, int index, PortSpec spec, int derivative_offset)
-      : owner_(owner), index_(index), spec_(std::move(spec)),
+      : owner_(owner),
+        index_(index),
+        spec_(std::move(spec)),
         derivative_offset_(derivative_offset) {}
   const Component& owner() const { return *owner_; }
   int index() const { return index_; }

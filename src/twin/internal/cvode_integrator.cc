@@ -79,7 +79,7 @@ struct CvodeSolver::Impl {
   long steps_before_restarts = 0;  // CVodeReInit zeroes CVODE's counters; we keep the sum.
   long rhs_evals = 0;              // Counted in the trampoline: every Derivatives() call.
   long restarts = 0;
-  long non_finite_rhs = 0;         // Recoverable RHS failures since ResetFailureBudget().
+  long non_finite_rhs = 0;            // Recoverable RHS failures since ResetFailureBudget().
   std::exception_ptr callback_error;  // Exception caught at the C boundary, rethrown later.
   std::string last_message;           // Last message from CVODE's error handler.
 
@@ -174,8 +174,7 @@ CvodeSolver::CvodeSolver(const OdeSystem& system, double t0, const CvodeSettings
     throw ConfigError("OdeSystem::num_states() = " + std::to_string(s.n) + "; must be > 0");
   }
   if (s.num_roots < 0) {
-    throw ConfigError("OdeSystem::num_roots() = " + std::to_string(s.num_roots) +
-                      "; must be >= 0");
+    throw ConfigError("OdeSystem::num_roots() = " + std::to_string(s.num_roots) + "; must be >= 0");
   }
   if (!std::isfinite(t0)) throw ConfigError("CvodeSolver: t0 must be finite");
 
@@ -225,9 +224,7 @@ CvodeSolver::CvodeSolver(const OdeSystem& system, double t0, const CvodeSettings
 
 CvodeSolver::~CvodeSolver() = default;
 
-CvodeSolver::Stop CvodeSolver::AdvanceTo(double tout) {
-  return impl_->Advance(tout, CV_NORMAL);
-}
+CvodeSolver::Stop CvodeSolver::AdvanceTo(double tout) { return impl_->Advance(tout, CV_NORMAL); }
 
 CvodeSolver::Stop CvodeSolver::Step(double tout_hint) {
   return impl_->Advance(tout_hint, CV_ONE_STEP);

@@ -71,12 +71,12 @@ class CvodeSolver {
   void ResetFailureBudget();
 
   int num_states() const;
-  double t() const;              ///< Time of state().
-  const double* state() const;   ///< The state returned by the last call (length num_states()).
+  double t() const;             ///< Time of state().
+  const double* state() const;  ///< The state returned by the last call (length num_states()).
 
-  long steps() const;            ///< Internal steps, summed over restarts.
-  long rhs_evals() const;        ///< Calls of system.Derivatives() made by CVODE (incl. Jacobian).
-  long restarts() const;         ///< Number of Restart() calls.
+  long steps() const;      ///< Internal steps, summed over restarts.
+  long rhs_evals() const;  ///< Calls of system.Derivatives() made by CVODE (incl. Jacobian).
+  long restarts() const;   ///< Number of Restart() calls.
 
  private:
   struct Impl;

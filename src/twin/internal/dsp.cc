@@ -40,9 +40,7 @@ std::uint64_t MixSeed(std::uint64_t seed, std::uint64_t stream) {
   return z ^ (z >> 31);
 }
 
-double GaussianSource::Uniform() {
-  return static_cast<double>(engine_() >> 11) * 0x1.0p-53;
-}
+double GaussianSource::Uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
 
 double GaussianSource::Next() {
   if (has_spare_) {

@@ -39,8 +39,8 @@ Metrics ToMetrics(const Residual& r, int num_params) {
   };
   m.envelope = groups_rms({TermGroup::kFaultFrequency, TermGroup::kFaultLevel,
                            TermGroup::kFaultFloor, TermGroup::kSideband});
-  m.raw_lines = groups_rms({TermGroup::kShaftFrequency, TermGroup::kShaftLevel,
-                            TermGroup::kElectricalLine});
+  m.raw_lines =
+      groups_rms({TermGroup::kShaftFrequency, TermGroup::kShaftLevel, TermGroup::kElectricalLine});
   m.spectral_distance = groups_rms({TermGroup::kBandEnergy});
   m.resonance = groups_rms({TermGroup::kResonance});
   m.rms_error_pct = r.rms_error_pct;
@@ -98,8 +98,8 @@ Signature Evaluator::TwinSignature(const Prepared& p, const Model& m, std::uint6
   SignatureContext ctx = p.measured.context;
   ctx.shaft_speed_hz = params.operating.shaft_speed_hz;
   TwinFamilyLines(params, p.c->family, &ctx.fault_fundamental_hz, &ctx.sideband_spacing_hz);
-  return ComputeSignature(rec.channels[rec.ChannelIndex(o_.twin_channel)].samples, p.c->fs_hz,
-                          ctx, o_.signature);
+  return ComputeSignature(rec.channels[rec.ChannelIndex(o_.twin_channel)].samples, p.c->fs_hz, ctx,
+                          o_.signature);
 }
 
 Residual Evaluator::Eval(const std::vector<Prepared>& ps, const Model& m) const {
@@ -107,7 +107,7 @@ Residual Evaluator::Eval(const std::vector<Prepared>& ps, const Model& m) const 
 }
 
 Residual Evaluator::Eval(const std::vector<Prepared>& ps, const Model& m, std::uint64_t seed,
-                           int replicates) const {
+                         int replicates) const {
   if (replicates <= 0) replicates = o_.twin_replicates;
   // Every (case, replicate) twin is independent: they run on o_.jobs threads into their own
   // slots and are averaged in order, so the result does not depend on the thread count.
@@ -120,8 +120,8 @@ Residual Evaluator::Eval(const std::vector<Prepared>& ps, const Model& m, std::u
   });
   std::vector<Residual> parts;
   for (std::size_t c = 0; c < ps.size(); ++c) {
-    parts.push_back(AverageResiduals(std::vector<Residual>(reps.begin() + c * per_case,
-                                                           reps.begin() + (c + 1) * per_case)));
+    parts.push_back(AverageResiduals(
+        std::vector<Residual>(reps.begin() + c * per_case, reps.begin() + (c + 1) * per_case)));
   }
   return Concatenate(parts);
 }
