@@ -5,6 +5,8 @@ cd "$(dirname "$0")/.."
 BUILD_DIR="${BUILD_DIR:-build}"
 JOBS="${JOBS:-2}"
 bash scripts/setup.sh
+# The tree stays formatted as .clang-format says (docs/style.md); seconds, so it runs first.
+bash scripts/check-format.sh
 # Tests and benches on explicitly: scripts/run.sh configures the same folder without them.
 cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release -DBT_BUILD_TESTS=ON -DBT_BUILD_BENCH=ON
 cmake --build "$BUILD_DIR" -j "$JOBS"
