@@ -17,6 +17,7 @@
 #include "common/error.h"
 #include "common/html_report.h"
 #include "common/parallel.h"
+#include "common/robust_stats.h"
 #include "common/svg_plot.h"
 #include "ingest/catalog.h"
 #include "ingest/read_recording.h"
@@ -42,13 +43,6 @@ std::string F(double v, int digits = 4) {
 }
 
 double SafeLog(double v) { return v > 0 && std::isfinite(v) ? std::log(v) : kNaN; }
-
-double Median(std::vector<double> v) {
-  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
-  if (v.empty()) return kNaN;
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
 
 double Percentile(std::vector<double> v, double q) {
   BT_DEMAND(!v.empty());
@@ -111,9 +105,9 @@ SizeFeatures Summarise(const std::vector<SegmentFeatures>& segs, const std::vect
     s.push_back(f.snr);
   }
   SizeFeatures out;
-  out.band_rms_g = Median(r);
-  out.band_kurtosis = Median(k);
-  out.fault_line_snr = Median(s);
+  out.band_rms_g = FiniteMedian(r);
+  out.band_kurtosis = FiniteMedian(k);
+  out.fault_line_snr = FiniteMedian(s);
   out.kurtosis = signal::ComputeTimeStats(x).kurtosis;
   out.band_energy_share =
       identify::BandEnergyShares(x, fs_hz, {0.0, fs_hz / 6, fs_hz / 3, fs_hz / 2 + 1});
@@ -141,7 +135,7 @@ LogVec MedianLog(const std::vector<LogVec>& segs, const std::vector<std::size_t>
   for (int d = 0; d < 3; ++d) {
     std::vector<double> v;
     for (std::size_t i : pick) v.push_back(segs[i].v[d]);
-    out.v[d] = Median(v);
+    out.v[d] = FiniteMedian(v);
   }
   return out;
 }
@@ -276,10 +270,10 @@ SizeResult EstimateDefectSize(const std::vector<double>& x, double fs_hz, twin::
   for (int d = 0; d < 3; ++d) {
     std::vector<double> v, dev;
     for (const auto& l : mlog) v.push_back(l.v[d]);
-    const double m = Median(v);
+    const double m = FiniteMedian(v);
     for (double e : v)
       if (std::isfinite(e)) dev.push_back(std::fabs(e - m));
-    const double spread = 1.4826 * Median(dev);
+    const double spread = 1.4826 * FiniteMedian(dev);
     scale[d] = std::isfinite(spread) ? std::max(spread, floors[d]) : floors[d];
   }
 

@@ -8,6 +8,7 @@
 #include "calibrate/internal/pchip.h"
 #include "common/error.h"
 #include "common/parallel.h"
+#include "common/robust_stats.h"
 #include "ingest/catalog.h"
 #include "twin/simulate.h"
 
@@ -36,19 +37,12 @@ LogFeatures Lerp(const LogFeatures& a, const LogFeatures& b, double u) {
 using internal::Hermite;
 using internal::PchipSlopes;
 
-double Median(std::vector<double> v) {
-  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
-  if (v.empty()) return kNaN;
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
-
 double RobustSpread(const std::vector<double>& v) {
-  const double m = Median(v);
+  const double m = FiniteMedian(v);
   std::vector<double> dev;
   for (double x : v)
     if (std::isfinite(x)) dev.push_back(std::fabs(x - m));
-  return 1.4826 * Median(dev);
+  return 1.4826 * FiniteMedian(dev);
 }
 
 }  // namespace

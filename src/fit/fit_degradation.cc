@@ -11,9 +11,9 @@
 #include <Eigen/Core>
 
 #include "common/error.h"
+#include "common/robust_stats.h"
 #include "fit/internal/degradation_model.h"
 #include "fit/internal/initial_guess.h"
-#include "fit/internal/robust_stats.h"
 
 namespace bt::fit {
 namespace {
@@ -240,7 +240,7 @@ double DifferenceScale(const ScaledData& data) {
   for (std::size_t i = 0; i + 1 < data.y.size(); ++i) {
     d[i] = data.y[i + 1] * data.inv_w[i + 1] - data.y[i] * data.inv_w[i];
   }
-  return internal::MadScale(d) / std::sqrt(2.0);
+  return MadScale(d) / std::sqrt(2.0);
 }
 
 struct StageResult {
@@ -286,7 +286,7 @@ StageResult RunStage(const ScaledData& data, bool has_offset, const FitOptions& 
   double noise = DifferenceScale(data);
   {
     const Solver probe(data, has_offset, 1.0, RobustLoss::kNone, 1.0, 1);
-    noise = std::min(noise, internal::MadScale(probe.Residuals(best_start)));
+    noise = std::min(noise, MadScale(probe.Residuals(best_start)));
   }
   noise = std::max(noise, kMinScaledNoise);
 
@@ -313,8 +313,7 @@ StageResult RunStage(const ScaledData& data, bool has_offset, const FitOptions& 
     result.noise_scaled = noise;
     if (!best.usable || options.loss == RobustLoss::kNone) break;
     // Re-estimate the scale from the robust fit's residuals, in ỹ units.
-    const double next =
-        std::max(noise * internal::MadScale(solver.Residuals(best.x)), kMinScaledNoise);
+    const double next = std::max(noise * MadScale(solver.Residuals(best.x)), kMinScaledNoise);
     const bool settled = std::abs(next - noise) <= 1e-3 * noise;
     noise = next;
     if (settled) break;
@@ -530,7 +529,7 @@ DegradationFit FitDegradation(const std::vector<double>& t_s, const std::vector<
     }
   }
   auto se = [&](int i) { return have_cov ? std::sqrt(std::max(cov(i, i), 0.0)) : kNaN; };
-  const double tq = internal::StudentT975(fit.degrees_of_freedom);
+  const double tq = StudentT975(fit.degrees_of_freedom);
   const std::string& vu = options.value_unit;
   using Kind = ParameterEstimate::Kind;
   const char* amp_name = gebraeel ? "theta" : "c0";
@@ -633,7 +632,7 @@ std::pair<double, double> ConfidenceBand(const DegradationFit& fit, double t_s) 
     for (int j = 0; j < fit.num_fitted; ++j) var += grad[i] * fit.covariance[i][j] * grad[j];
   }
   const double half =
-      internal::StudentT975(std::max(fit.degrees_of_freedom, 1)) * std::sqrt(std::max(var, 0.0));
+      StudentT975(std::max(fit.degrees_of_freedom, 1)) * std::sqrt(std::max(var, 0.0));
   return {value - half, value + half};
 }
 

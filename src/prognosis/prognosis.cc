@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "common/error.h"
+#include "common/robust_stats.h"
 
 namespace bt::prognosis {
 namespace {
@@ -17,13 +18,6 @@ std::string F(double v, int digits = 4) {
   char buf[48];
   std::snprintf(buf, sizeof buf, "%.*g", digits, v);
   return buf;
-}
-
-double Median(std::vector<double> v) {
-  BT_DEMAND(!v.empty());
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 // Inverse of a symmetric 2×2 matrix; false when it is singular.

@@ -5,16 +5,10 @@
 #include <numbers>
 
 #include "common/error.h"
+#include "common/robust_stats.h"
 
 namespace bt::update {
 namespace {
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 bool AnyDetected(const std::vector<Line>& lines) {
   return std::any_of(lines.begin(), lines.end(), [](const Line& l) { return l.detected; });
@@ -324,7 +318,7 @@ std::vector<double> InitialEstimate(EffectKind kind, const Signature& m, const S
         ratios.push_back(m.fault[0].frequency_hz / f0);
       }
       // The speed effect multiplies the current speed, which may already carry a ratio.
-      return {clamp(0, Median(ratios))};
+      return {clamp(0, FiniteMedian(ratios))};
     }
     case EffectKind::kContactAngle: {
       // Invert the family's order for r = d·cos φ/D at the current speed.
@@ -332,7 +326,7 @@ std::vector<double> InitialEstimate(EffectKind kind, const Signature& m, const S
       for (std::size_t k = 0; k < m.fault.size(); ++k) {
         if (m.fault[k].detected) orders.push_back(m.fault[k].frequency_hz / ((k + 1) * fr));
       }
-      const double r = RatioForOrder(m.context.family, Median(orders), current.geometry);
+      const double r = RatioForOrder(m.context.family, FiniteMedian(orders), current.geometry);
       const double c = r * current.geometry.pitch_diameter_m / current.geometry.ball_diameter_m;
       const double phi = std::acos(std::clamp(c, -1.0, 1.0));
       return {clamp(0, phi - current.geometry.contact_angle_rad)};

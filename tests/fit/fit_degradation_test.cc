@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "common/error.h"
-#include "fit/internal/robust_stats.h"
+#include "common/robust_stats.h"
 #include "fit/synthetic.h"
 
 namespace bt::fit {
@@ -198,7 +198,7 @@ TEST(FitDegradationTest, ConfidenceBandIsDeltaMethod) {
   const DegradationFit fit = FitDegradation(s.t, s.y);
   ASSERT_TRUE(fit.usable);
   const auto [lo, hi] = ConfidenceBand(fit, 0.0);
-  const double half = internal::StudentT975(48) * fit.params[0].std_error;
+  const double half = bt::StudentT975(48) * fit.params[0].std_error;
   EXPECT_NEAR(lo, fit.amplitude - half, 1e-12);
   EXPECT_NEAR(hi, fit.amplitude + half, 1e-12);
   EXPECT_NEAR(lo, fit.params[0].ci95_low, 1e-12);

@@ -1,12 +1,13 @@
-#include "fit/internal/robust_stats.h"
+#include "common/robust_stats.h"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include "common/error.h"
 
-namespace bt::fit::internal {
+namespace bt {
 
 double Median(std::vector<double> values) {
   BT_DEMAND(!values.empty());
@@ -16,6 +17,13 @@ double Median(std::vector<double> values) {
   if (values.size() % 2 == 1) return upper;
   const double lower = *std::max_element(values.begin(), values.begin() + mid);
   return 0.5 * (lower + upper);
+}
+
+double FiniteMedian(std::vector<double> values) {
+  values.erase(
+      std::remove_if(values.begin(), values.end(), [](double x) { return !std::isfinite(x); }),
+      values.end());
+  return values.empty() ? std::numeric_limits<double>::quiet_NaN() : Median(std::move(values));
 }
 
 double MadScale(const std::vector<double>& values) {
@@ -44,4 +52,4 @@ double StudentT975(int dof) {
   return z + g1 / v + g2 / (v * v) + g3 / (v * v * v) + g4 / (v * v * v * v);
 }
 
-}  // namespace bt::fit::internal
+}  // namespace bt

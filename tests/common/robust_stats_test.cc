@@ -1,8 +1,11 @@
-#include "fit/internal/robust_stats.h"
+#include "common/robust_stats.h"
+
+#include <cmath>
+#include <limits>
 
 #include <gtest/gtest.h>
 
-namespace bt::fit::internal {
+namespace bt {
 namespace {
 
 // Median of odd and even counts, by hand.
@@ -10,6 +13,16 @@ TEST(RobustStatsTest, Median) {
   EXPECT_EQ(Median({3.0, 1.0, 2.0}), 2.0);
   EXPECT_EQ(Median({4.0, 1.0, 3.0, 2.0}), 2.5);
   EXPECT_EQ(Median({7.0}), 7.0);
+}
+
+// FiniteMedian drops NaN and infinities, and has no value without a finite entry.
+TEST(RobustStatsTest, FiniteMedianDropsNonFinite) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(FiniteMedian({3.0, nan, 1.0, inf, 2.0}), 2.0);
+  EXPECT_EQ(FiniteMedian({4.0, 1.0, 3.0, 2.0}), 2.5);
+  EXPECT_TRUE(std::isnan(FiniteMedian({nan, -inf})));
+  EXPECT_TRUE(std::isnan(FiniteMedian({})));
 }
 
 // The MAD scale ignores one wild point: {1, 2, 3, 4, 100} has median 3 and absolute
@@ -34,4 +47,4 @@ TEST(RobustStatsTest, StudentT975MatchesTable) {
 }
 
 }  // namespace
-}  // namespace bt::fit::internal
+}  // namespace bt
