@@ -6,26 +6,15 @@
 #include "common/error.h"
 #include "common/fleet_flags.h"
 #include "common/provenance.h"
+#include "common/run_flags.h"
 #include "fleet/calibrate_fleet.h"
 #include "update/close_loop.h"
 
 int main(int argc, char** argv) {
   bt::calibrate::CalibrateJob job;
-  std::vector<std::string> dataset;
-  std::string data_root;
   std::string law = "seed-exponential";
   CLI::App app{"Calibrate the bearing twin on a run-to-failure run (docs/calibration.md)"};
-  app.add_option("--dataset", dataset, "Catalog run: NAME RUN, e.g. --dataset xjtu 2_5")
-      ->expected(2);
-  app.add_option("--data-root", data_root,
-                 "Dataset root (default: ../shared/datasets, else $BEARINGTWIN_DATA)");
-  app.add_option("--folder", job.folder, "A plain folder of snapshots instead of a catalog run");
-  app.add_option("--format", job.format, "Snapshot format for --folder")
-      ->check(CLI::IsMember({"xjtu", "femto", "ims"}));
-  app.add_option("--bearing", job.bearing, "Catalog bearing id for --folder (e.g. uer204)");
-  app.add_option("--rpm", job.rpm, "Shaft speed for --folder [rpm]")->check(CLI::PositiveNumber);
-  app.add_option("--load", job.load_n, "Radial load for --folder [N]")
-      ->check(CLI::NonNegativeNumber);
+  const bt::app::RunFlags run_flags(app, job, "xjtu 2_5");
   app.add_option("--fault", job.fault, "Failed element when the catalog does not say")
       ->check(CLI::IsMember({"outer", "inner", "ball", "cage"}));
   app.add_option("--channel", job.options.channel,
@@ -69,11 +58,7 @@ int main(int argc, char** argv) {
   bt::app::DescribeSingleRunJobs(app, "Twin-map sizes simulated");
   BT_CLI_PARSE(app, argc, argv);
   bt::app::KeepLargeBuffersOutOfHeap();
-  if (!dataset.empty()) {
-    job.dataset = dataset[0];
-    job.run_id = dataset[1];
-  }
-  if (!data_root.empty()) job.data_root = data_root;
+  run_flags.Apply();
   if (law == "gebraeel") {
     job.options.indicator_fit.law = bt::fit::DegradationLaw::kGebraeel;
     job.options.defect_fit.law = bt::fit::DegradationLaw::kGebraeel;

@@ -14,12 +14,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include "support/cli_run.h"
+
 namespace {
 
-struct CliRun {
-  int exit_code = -1;
-  std::string out;
-};
+using CliRun = bt::test_support::CommandResult;
 
 std::string FreqsPath() {
   const char* dir = std::getenv("BT_BIN_DIR");
@@ -27,16 +26,7 @@ std::string FreqsPath() {
 }
 
 CliRun RunFreqs(const std::string& args) {
-  CliRun r;
-  const std::string cmd = FreqsPath() + " " + args + " 2>/dev/null";
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  std::size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int status = pclose(p);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return bt::test_support::RunCommand(FreqsPath() + " " + args, /*with_stderr=*/false);
 }
 
 class FreqsCliTest : public ::testing::Test {

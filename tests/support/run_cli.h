@@ -3,11 +3,10 @@
 // build tree.
 #pragma once
 
-#include <sys/wait.h>
-
-#include <cstdio>
 #include <cstdlib>
 #include <string>
+
+#include "support/cli_run.h"
 
 namespace bt::test_support {
 
@@ -21,14 +20,9 @@ struct CliResult {
 inline CliResult Exec(const std::string& args, const std::string& prefix = "") {
   const char* bin = std::getenv("BT_BIN_DIR");
   const std::string cmd = prefix + (prefix.empty() ? "" : " ") +
-                          std::string(bin ? bin : BT_BINARY_DIR "/bin") + "/" + args + " 2>&1";
-  CliResult r;
-  FILE* p = popen(cmd.c_str(), "r");
-  char buf[4096];
-  while (p && fgets(buf, sizeof buf, p)) r.out += buf;
-  const int status = p ? pclose(p) : -1;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+                          std::string(bin ? bin : BT_BINARY_DIR "/bin") + "/" + args;
+  const CommandResult run = RunCommand(cmd, /*with_stderr=*/true);
+  return {run.exit_code, run.out};
 }
 
 }  // namespace bt::test_support

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "twin/simulate.h"
+#include "update/halves.h"
 #include "update/update.h"
 
 namespace bt::update {
@@ -42,19 +43,9 @@ UpdateResult RunHidden(const twin::TwinParameters& declared,
   so.discard_s = 0.2;
   const ingest::Recording rec = twin::Simulate(truth, so);
   const std::vector<double>& x = rec.channels[rec.ChannelIndex("vertical")].samples;
-  Case c;
-  c.fs_hz = so.fs_hz;
-  c.declared = declared;
-  c.family =
+  const Family family =
       declared.defect.location == twin::DefectLocation::kOuterRace ? Family::kBpfo : Family::kNone;
-  UpdateProblem problem;
-  c.label = "first second";
-  c.samples.assign(x.begin(), x.begin() + static_cast<long>(x.size() / 2));
-  problem.fit.push_back(c);
-  c.label = "second second";
-  c.samples.assign(x.begin() + static_cast<long>(x.size() / 2), x.end());
-  problem.holdout.push_back(c);
-  problem.holdout_description = "second half";
+  const UpdateProblem problem = testing::FitFirstHalfHoldOutSecond(x, so.fs_hz, declared, family);
   UpdateOptions o;
   o.seed = kTwinSeed;
   return RunUpdate(problem, o, Progress(true));

@@ -16,6 +16,7 @@
 #include <tuple>
 
 #include "twin/twin_parameters.h"
+#include "update/halves.h"
 #include "update/impulse_model.h"
 #include "update/update.h"
 
@@ -38,18 +39,8 @@ twin::TwinParameters Declared(const testing::ImpulseModel& g) {
 // twin replicates keep the case short.
 UpdateResult RunOn(const testing::ImpulseModel& g) {
   const std::vector<double> x = g.Generate();
-  Case c;
-  c.fs_hz = g.fs_hz;
-  c.declared = Declared(g);
-  c.family = g.outer_race_fault ? Family::kBpfo : Family::kNone;
-  UpdateProblem problem;
-  c.label = "first half";
-  c.samples.assign(x.begin(), x.begin() + static_cast<long>(x.size() / 2));
-  problem.fit.push_back(c);
-  c.label = "second half";
-  c.samples.assign(x.begin() + static_cast<long>(x.size() / 2), x.end());
-  problem.holdout.push_back(c);
-  problem.holdout_description = "second half";
+  const UpdateProblem problem = testing::FitFirstHalfHoldOutSecond(
+      x, g.fs_hz, Declared(g), g.outer_race_fault ? Family::kBpfo : Family::kNone);
   UpdateOptions o;
   o.seed = 7;
   o.twin_replicates = 2;

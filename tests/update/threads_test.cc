@@ -7,6 +7,7 @@
 
 #include "common/error.h"
 #include "twin/simulate.h"
+#include "update/halves.h"
 #include "update/report.h"
 #include "update/update.h"
 
@@ -29,17 +30,8 @@ UpdateResult RunWithJobs(int jobs) {
   so.seed = 101;
   const ingest::Recording rec = twin::Simulate(truth, so);
   const std::vector<double>& x = rec.channels[rec.ChannelIndex("vertical")].samples;
-  Case c;
-  c.fs_hz = so.fs_hz;
-  c.declared = declared;
-  c.family = Family::kBpfo;
-  UpdateProblem problem;
-  c.label = "first half";
-  c.samples.assign(x.begin(), x.begin() + static_cast<long>(x.size() / 2));
-  problem.fit.push_back(c);
-  c.label = "second half";
-  c.samples.assign(x.begin() + static_cast<long>(x.size() / 2), x.end());
-  problem.holdout.push_back(c);
+  const UpdateProblem problem =
+      testing::FitFirstHalfHoldOutSecond(x, so.fs_hz, declared, Family::kBpfo);
   UpdateOptions o;
   o.seed = 7;
   o.twin_duration_s = 0.3;
