@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
   }
   job.options.twin_map.jobs = fleet.fleet.jobs;
   if (!fleet.manifest.empty()) {
-    job.options.twin_map.jobs = 1;  // The rows give the parallelism.
+    job.options.twin_map.jobs = bt::app::RowThreads(fleet.fleet);
     fleet.base = job;
     fleet.fleet.quiet = job.quiet;
     fleet.fleet.command_line = job.command_line;

@@ -4,10 +4,12 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <functional>
 #include <string>
 
 #include "common/app_main.h"
+#include "common/parallel.h"
 #include "fleet/fleet.h"
 
 namespace bt::app {
@@ -21,12 +23,19 @@ inline void AddFleetFlags(CLI::App& app, bt::fleet::FleetOptions& options) {
 }
 
 /// For a command whose single run also has parallel work: --jobs then sets its threads, and
-/// with --manifest the rows (each row's own work on one thread, so that N rows hold N cores).
+/// with --manifest the rows at once, each row's own work sharing out the rest of the cores.
 inline void DescribeSingleRunJobs(CLI::App& app, const std::string& single_run_work) {
   app.get_option("--jobs")->description(
       single_run_work +
       " at once (default: every core; the output does not change); with "
-      "--manifest: rows at once, each on one thread (docs/fleet.md)");
+      "--manifest: rows at once (docs/fleet.md)");
+}
+
+/// The threads of one row's own work when `options.jobs` rows run at once: the cores that the
+/// rows leave, at least one (each row of the default run is on one thread; --jobs 1 gives the
+/// one row every core). The outputs do not depend on it.
+inline int RowThreads(const bt::fleet::FleetOptions& options) {
+  return std::max(1, bt::ResolveJobs(0) / bt::ResolveJobs(options.jobs));
 }
 
 /// RunMain for a body that returns the exit code.

@@ -56,7 +56,7 @@ int main(int argc, char** argv) {
   job.command_line = bt::JoinCommandLine(argc, argv);
   job.options.jobs = fleet.fleet.jobs;
   if (!fleet.manifest.empty()) {
-    job.options.jobs = 1;  // The rows give the parallelism.
+    job.options.jobs = bt::app::RowThreads(fleet.fleet);
     fleet.base = job;
     fleet.fleet.quiet = job.quiet;
     fleet.fleet.command_line = job.command_line;

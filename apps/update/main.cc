@@ -77,8 +77,7 @@ int main(int argc, char** argv) {
   if (!fleet.manifest.empty()) {
     if (!data_root.empty()) f.data_root = data_root;
     f.command_line = bt::JoinCommandLine(argc, argv);
-    // The rows give the parallelism: each row's update runs its twins on one thread.
-    f.options.jobs = 1;
+    f.options.jobs = bt::app::RowThreads(fleet.fleet);
     fleet.base = f;
     fleet.fleet.quiet = f.quiet;
     fleet.fleet.command_line = f.command_line;

@@ -8,8 +8,7 @@
 
 namespace bt::testing {
 
-inline update::UpdateProblem FitFirstHalfHoldOutSecond(const std::vector<double>& x,
-                                                       double fs_hz,
+inline update::UpdateProblem FitFirstHalfHoldOutSecond(const std::vector<double>& x, double fs_hz,
                                                        const twin::TwinParameters& declared,
                                                        update::Family family) {
   update::Case c;
