@@ -78,7 +78,8 @@ matvar_t* Row(const char* name, const std::vector<double>& data) {
 }
 
 // A Paderborn file: <stem> = struct {Info, X, Y, Description}, Y = 1xN {Name, Type, Data, Unit,
-// Raster} (physics.md §6), written with matio directly (bearingtwin has no Paderborn writer).
+// Raster} (docs/data.md, Formats), written with matio directly (bearingtwin has no Paderborn
+// writer).
 void WritePaderborn(const fs::path& path, bool with_speed_force, matio_compression compression) {
   fs::create_directories(path.parent_path());
   mat_t* mat = Mat_CreateVer(path.c_str(), nullptr, MAT_FT_MAT5);

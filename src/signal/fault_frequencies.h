@@ -1,5 +1,6 @@
-// Kinematic bearing fault frequencies (physics.md §1): stationary outer ring, rotating inner
-// ring, pure rolling. Measured lines sit 1–2% off these because of slip.
+// Kinematic bearing fault frequencies ([RandallAntoni2011]; [SmithRandall2015], p. 3; keys in
+// docs/references.md, worked values in docs/signal.md §2.1): stationary outer ring, rotating
+// inner ring, pure rolling. Measured lines sit 1–2% off these because of slip.
 #pragma once
 
 #include "ingest/recording.h"

@@ -1,4 +1,5 @@
-// Fast kurtogram (Antoni 2007, MSSP 21:108–124), following his Fast_kurtogram.m (physics.md §5).
+// Fast kurtogram (Antoni 2007, MSSP 21:108–124), following his MATLAB Fast_kurtogram.m
+// ([Antoni2007] in docs/references.md).
 #pragma once
 
 #include <span>

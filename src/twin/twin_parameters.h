@@ -33,8 +33,8 @@ struct StructureParameters {
 
 /// Hertzian ball–race contact.
 struct ContactParameters {
-  /// K_b in Q = K_b·δ^1.5 [N/m^1.5]; 0 = computed from the geometry (Harris, exact elliptic
-  /// integrals, physics.md §4.6) with `groove_conformity`.
+  /// K_b in Q = K_b·δ^1.5 [N/m^1.5]; 0 = computed from the geometry (Harris [HarrisKotzalas],
+  /// exact elliptic integrals; values in docs/model.md) with `groove_conformity`.
   double ball_stiffness_n_per_m1_5 = 0.0;
   double groove_conformity = 0.52;  ///< Groove radius / ball diameter, both races; (0.5, 0.6].
   double radial_clearance_m = 0.0;  ///< c in δ_j; 0 reproduces the seed paper.

@@ -1,5 +1,6 @@
 // The dataset catalog: geometries against independently published numbers, runs and records
-// against the tables of physics.md, and rejection of unknown ids.
+// against the dataset papers' and pages' tables (docs/references.md), and rejection of unknown
+// ids.
 #include <unistd.h>
 
 #include <cmath>
@@ -10,7 +11,7 @@
 namespace bt::ingest {
 namespace {
 
-// BPFO and BPFI per shaft revolution, n/2·(1 ∓ d/D·cos φ) (physics.md §1.1).
+// BPFO and BPFI per shaft revolution, n/2·(1 ∓ d/D·cos φ) ([RandallAntoni2011]).
 double BpfoOrder(const BearingGeometry& g) {
   return g.num_balls / 2.0 *
          (1 - g.ball_diameter_m / g.pitch_diameter_m * std::cos(g.contact_angle_rad));
@@ -34,11 +35,11 @@ TEST(Catalog, Uer204Geometry) {
   EXPECT_DOUBLE_EQ(g.pitch_diameter_m, 34.55e-3);
   EXPECT_EQ(g.num_balls, 8);
   EXPECT_EQ(g.contact_angle_rad, 0.0);
-  EXPECT_NEAR(BpfoOrder(g), 3.08307, 1e-5);  // physics.md §2 derived orders.
+  EXPECT_NEAR(BpfoOrder(g), 3.08307, 1e-5);  // Orders of docs/signal.md §2.1.
   EXPECT_NEAR(BpfiOrder(g), 4.91693, 1e-5);
 }
 
-// CWRU's published multipliers (physics.md §1.3) follow from the catalog geometry; the fan-end
+// CWRU's published multipliers ([CWRU] bearing table) follow from the catalog geometry; the fan-end
 // bearing only matches with 8 balls.
 TEST(Catalog, CwruGeometriesReproducePublishedMultipliers) {
   EXPECT_NEAR(BpfoOrder(CatalogBearing("6205")), 3.5848, 2e-4);
@@ -48,7 +49,7 @@ TEST(Catalog, CwruGeometriesReproducePublishedMultipliers) {
 }
 
 TEST(Catalog, OtherGeometries) {
-  EXPECT_NEAR(BpfoOrder(CatalogBearing("6203")), 3.0543, 1e-4);  // physics.md §6 table.
+  EXPECT_NEAR(BpfoOrder(CatalogBearing("6203")), 3.0543, 1e-4);  // docs/signal.md §2.1.
   EXPECT_NEAR(BpfoOrder(CatalogBearing("6203-mtk")), 3.0706, 1e-4);
   const auto& za = CatalogBearing("za2115");
   EXPECT_NEAR(za.contact_angle_rad * 180 / M_PI, 15.17, 1e-12);
@@ -85,7 +86,7 @@ TEST(Catalog, XjtuBearing2_5) {
   }
 }
 
-// physics.md §3.3: "files × 1 min equals the lifetime in every row".
+// [Lei2019XJTU] Table 3, [XJTUSYIntro] Table 2: files × 1 min equals the lifetime in every row.
 TEST(Catalog, XjtuFileCountsMatchLifetimes) {
   ASSERT_EQ(CatalogRunIds("xjtu").size(), 15u);
   long total = 0;
@@ -155,7 +156,7 @@ TEST(Catalog, CwruRecords) {
   EXPECT_EQ(ResolveRecord("cwru", "97", "/d").fault, FaultType::kNone);
   EXPECT_DOUBLE_EQ(ResolveRecord("cwru", "237", "/d").condition.shaft_speed_hz, 1730.0 / 60);
   EXPECT_EQ(ResolveRecord("cwru", "3005", "/d").fault, FaultType::kBall);
-  // 14 conditions × 4 loads + 8 NTN records + 174 (physics.md §3.1 table, cwru/SOURCES.md).
+  // 14 conditions × 4 loads + 8 NTN records + 174 ([CWRU] file tables, cwru/SOURCES.md).
   EXPECT_EQ(CatalogRecordIds("cwru").size(), 14u * 4 + 8 + 1);
 }
 

@@ -55,7 +55,8 @@ struct PaderbornChannel {
 };
 
 /// Writes `stem` = struct {Info, X, Y, Description} with Y a 1×N struct array
-/// {Name, Type, Data, Unit, Raster}, the layout of physics.md §6.
+/// {Name, Type, Data, Unit, Raster}, the layout of the Paderborn files [Lessmeier2016] as
+/// docs/data.md ("Formats") describes it.
 inline void WritePaderborn(const std::filesystem::path& path,
                            const std::vector<PaderbornChannel>& y,
                            const std::string& stem_override = "") {

@@ -1,5 +1,6 @@
 // The readers on the real excerpts under the data root (skipped, naming the file, if absent).
-// Expected values come from the SOURCES.md files and physics.md, not from running this code.
+// Expected values come from the SOURCES.md files and the sources of docs/references.md, not
+// from running this code.
 #include <cmath>
 #include <map>
 
@@ -136,7 +137,7 @@ TEST(RealCwru, Record174ResolvesToX173) {
   EXPECT_EQ(r.fault, FaultType::kInnerRace);
 }
 
-// physics.md §3.1: Pearson kurtosis of X<nnn>_DE_time computed with scipy.
+// Pearson kurtosis of X<nnn>_DE_time computed with scipy (docs/signal.md §7).
 TEST(RealCwru, DeKurtosisMatchesScipy) {
   const std::map<int, double> kurtosis = {
       {106, 5.542}, {170, 22.084}, {186, 8.837}, {198, 2.940}, {235, 21.971}};

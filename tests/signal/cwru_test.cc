@@ -1,4 +1,5 @@
-// Checks on the real CWRU records (physics.md §3.1). Skipped, naming the file, when absent.
+// Checks on the real CWRU records ([CWRU], [SmithRandall2015]; docs/references.md). Skipped,
+// naming the file, when absent.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -33,8 +34,9 @@ struct Loaded {
     var.rec = ingest::ReadRecording(var.spec.file, ingest::Format::kCwru, ro); \
   } while (0)
 
-// Pearson kurtosis of the DE channel against Smith & Randall's tabulated values (physics.md
-// §3.1; independently recomputed there with scipy), within 0.5%.
+// Pearson kurtosis of the DE channel against Smith & Randall's tabulated values
+// ([SmithRandall2015] Table B2; independently recomputed with scipy, docs/signal.md §7), within
+// 0.5%.
 TEST(CwruTest, DriveEndKurtosisMatchesSmithRandall) {
   const std::pair<const char*, double> expected[] = {
       {"106", 5.54}, {"170", 22.1}, {"186", 8.84}, {"198", 2.94}, {"235", 22.0}};

@@ -12,7 +12,7 @@
 namespace bt::signal {
 namespace {
 
-// CWRU 6205 drive end at 1797 rpm (physics.md §1.3).
+// CWRU 6205 drive end at 1797 rpm ([CWRU] geometry; lines in docs/signal.md §2.1).
 FaultFrequencies Lines6205() {
   ingest::BearingGeometry g;
   g.ball_diameter_m = 7.94e-3;

@@ -37,7 +37,7 @@ class FreqsCliTest : public ::testing::Test {
 };
 
 // The Paderborn 6203 (6.75 / 28.55 mm, 8 balls) at 1500 rpm: the seed paper's Table 3 values
-// (exact: physics.md §1.2).
+// (exact: docs/signal.md §2.1).
 TEST_F(FreqsCliTest, JsonFor6203At1500Rpm) {
   const CliRun r = RunFreqs("--bearing 6203 --rpm 1500 --json");
   ASSERT_EQ(r.exit_code, 0) << r.out;
@@ -50,8 +50,8 @@ TEST_F(FreqsCliTest, JsonFor6203At1500Rpm) {
   EXPECT_NEAR(j.at("bsf_2x_hz").get<double>(), 99.830, 1e-3);
 }
 
-// --geometry takes d_mm,D_mm,n,alpha_deg; 1797 rpm on the CWRU 6205 gives the lines of
-// physics.md §1.3 (BPFI 162.19, BPFO 107.36, FTF 11.93, BSF 70.58, 2×BSF 141.17 Hz).
+// --geometry takes d_mm,D_mm,n,alpha_deg; 1797 rpm on the CWRU 6205 ([CWRU] geometry) gives the
+// lines of docs/signal.md §2.1 (BPFI 162.19, BPFO 107.36, FTF 11.93, BSF 70.58, 2×BSF 141.17 Hz).
 TEST_F(FreqsCliTest, TableForAdHocGeometry) {
   const CliRun r = RunFreqs("--geometry 7.94,39.04,9,0 --rpm 1797");
   ASSERT_EQ(r.exit_code, 0) << r.out;
@@ -67,7 +67,7 @@ TEST_F(FreqsCliTest, TableForAdHocGeometry) {
       double value = 0;
       if (fields >> first && first == name && fields >> value) {
         seen = true;
-        EXPECT_NEAR(value, hz, 0.005) << name;  // physics.md rounds to 0.01 Hz
+        EXPECT_NEAR(value, hz, 0.005) << name;  // docs/signal.md §2.1 rounds to 0.01 Hz
       }
     }
     EXPECT_TRUE(seen) << name << " not in\n" << r.out;

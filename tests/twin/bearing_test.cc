@@ -1,4 +1,5 @@
-// Geometry-derived bearing quantities against the values tabulated in physics.md §4.4–4.6.
+// Geometry-derived bearing quantities against the values tabulated in docs/model.md ("Defects",
+// "Ball–race stiffness") and docs/signal.md §2.1; sources in docs/references.md.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -22,7 +23,8 @@ ingest::BearingGeometry Geometry(double d_mm, double dp_mm, int n) {
   return g;
 }
 
-// physics.md §4.6 table (three significant digits, so 1 %).
+// The K_b table of docs/model.md, "Ball–race stiffness" ([HarrisKotzalas] formulas; three
+// significant digits, so 1 %).
 TEST(HertzBallStiffness, MatchesHarrisTable) {
   EXPECT_NEAR(HertzBallStiffness(Geometry(7.94, 39.04, 9), 0.52), 9.28e9, 0.01 * 9.28e9);
   EXPECT_NEAR(HertzBallStiffness(Geometry(7.94, 39.04, 9), 0.515), 1.03e10, 0.01 * 1.03e10);
@@ -30,8 +32,8 @@ TEST(HertzBallStiffness, MatchesHarrisTable) {
   EXPECT_NEAR(HertzBallStiffness(Geometry(7.92, 34.55, 8), 0.52), 9.26e9, 0.01 * 9.26e9);
 }
 
-// physics.md §4.4: B = 1 mm, d = 7.94 mm, D = 39.32 mm gives 2.42° on the outer race and
-// 3.65° on the inner race; the depth is capped at the ball's drop, 31.6 µm.
+// docs/model.md, "Defects": B = 1 mm, d = 7.94 mm, D = 39.32 mm gives 2.42° on the outer race
+// and 3.65° on the inner race; the depth is capped at the ball's drop, 31.6 µm.
 TEST(Bearing, DefectSpanUsesEachRaceRadius) {
   TwinParameters p = DefaultTwinParameters("6205");
   p.geometry = Geometry(7.94, 39.32, 9);
@@ -49,7 +51,7 @@ TEST(Bearing, DefectSpanUsesEachRaceRadius) {
   EXPECT_DOUBLE_EQ(shallow.defect_depth_m(), 10e-6);
 }
 
-// Kinematic ratios: cage (1 − r)/2 and spin (D/2d)(1 − r²), physics.md §1.2 for the 6203.
+// Kinematic ratios: cage (1 − r)/2 and spin (D/2d)(1 − r²), docs/signal.md §2.1 for the 6203.
 TEST(Bearing, KinematicRatios) {
   TwinParameters p = DefaultTwinParameters("6205");
   p.geometry = Geometry(6.75, 28.55, 8);

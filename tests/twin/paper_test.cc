@@ -1,4 +1,5 @@
-// Reproduction of the seed paper's twin runs (Fan, Zhao & Li 2025, §5; physics.md §8).
+// Reproduction of the seed paper's twin runs ([Fan2025] §4–§5; its numbers are discussed in
+// docs/model.md, "The seed paper's numbers and their inconsistencies").
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -101,7 +102,7 @@ double LineOffsetFromKinematics(TwinParameters p) {
 
 // 3. The paper's §5.2 table for the 6203 at 1500 rpm, our twin beside it.
 TEST(PaperReproduction, FaultFrequencyTable) {
-  // Arithmetic check of the paper's own error rates (physics.md §8.2).
+  // Arithmetic check of the paper's own error rates ([Fan2025] §5.2; docs/model.md).
   const double outer_err = std::abs(76.67 - 76.35) / 76.35;
   const double inner_err_theory = std::abs(123.3 - 123.64) / 123.64;
   const double inner_err_twin = std::abs(123.3 - 123.64) / 123.3;

@@ -17,7 +17,7 @@ TEST(TwinParameters, DefaultsValidForEveryCatalogBearing) {
     EXPECT_NO_THROW(DefaultTwinParameters(id).Validate()) << id;
   }
   EXPECT_THROW(DefaultTwinParameters("6206"), ConfigError);
-  // The default resonator reproduces Ruan et al.'s K_r and R_r (physics.md §4.5).
+  // The default resonator reproduces Ruan et al.'s K_r and R_r ([Ruan2021], [RuanBenchCode]).
   const auto s = DefaultTwinParameters("6205").structure;
   EXPECT_NEAR(s.resonator_stiffness_n_per_m(), 8.8826e9, 1e5);
   EXPECT_NEAR(s.resonator_damping_n_s_per_m(), 9424.8, 0.1);

@@ -3,7 +3,7 @@
 // The kinematic twin at the recorded RPM puts its fault lines a few tenths of a percent from
 // the measured envelope lines. The update is fitted on one motor load of an assembly and
 // judged on another load it did not see, against the seed paper's 0.222% twin-vs-measured
-// error (physics.md §8.2).
+// error ([Fan2025] §5.2; keys in docs/references.md).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -22,7 +22,7 @@
 namespace bt::update {
 namespace {
 
-constexpr double kPaperErrorPct = 0.222;  // physics.md §8.2, twin vs measured (outer race).
+constexpr double kPaperErrorPct = 0.222;  // [Fan2025] §5.2, twin vs measured (outer race).
 
 // Reads a catalog record's own channel; returns false (and the reason) when the file is absent.
 bool Load(const std::string& dataset, const std::string& id, MeasuredInput* in, std::string* why) {
@@ -48,8 +48,8 @@ bool Load(const std::string& dataset, const std::string& id, MeasuredInput* in, 
 }
 
 // Each CWRU fault (type, size) is one bearing assembly recorded at several motor loads, and
-// installation dominates (physics.md §3.1): so the update is fitted on one load of an assembly
-// and judged on another load of the same assembly, which it did not see.
+// installation dominates ([SmithRandall2015]): so the update is fitted on one load of an
+// assembly and judged on another load of the same assembly, which it did not see.
 TEST(CwruUpdateTest, HeldOutFaultFrequencyErrorBelowPaper) {
   const std::pair<const char*, const char*> pairs[] = {
       {"130", "131"}, {"105", "106"}, {"197", "198"}, {"234", "235"}, {"169", "170"}};

@@ -81,8 +81,9 @@ Bearing::Bearing(const TwinParameters& p, std::uint64_t slip_seed, double max_ca
       depth_m_ = std::min(h, Sagitta(d, w));
       break;
     case DefectLocation::kBall: {
-      // physics.md §4.4: the spall's angular width on the ball, mapped onto each race; depth
-      // of the ball's flat against the outer (concave) and inner (convex) race.
+      // [Fan2025] §3.1, Eqs. (8)–(9): the spall's angular width on the ball, mapped onto each
+      // race; depth of the ball's flat against the outer (concave) and inner (convex) race, as
+      // in the Modelica bench code [RuanBenchCode] (docs/references.md).
       const double dphi_b = 2 * std::asin(std::min(1.0, w / d));
       const double d_o = dp + d, d_i = dp - d;
       ball_span_o_ = dphi_b * d / d_o;

@@ -9,7 +9,8 @@
 
 namespace bt::twin {
 
-/// Equations (physics.md §4.2; y up, gravity −m·g on every mass, F = radial load downwards):
+/// Equations ([Fan2025] §3.1, Eq. (1), read sign-consistently, docs/model.md; y up, gravity
+/// −m·g on every mass, F = radial load downwards):
 ///   m_s x_s'' + R_s x_s' + K_s (x_s − x_ref(F_b)) + f_x = F_ux
 ///   m_s y_s'' + R_s y_s' + K_s (y_s − y_ref(F_b)) + f_y = −F_b − m_s g + F_uy,
 ///   F_b = F·(1 + m·cos θ_s): the load the bearing carries; (x_ref, y_ref) makes the shaft
