@@ -73,9 +73,8 @@ int main(int argc, char** argv) {
       throw bt::ConfigError("--close-loop-json and --close-loop-report need --close-loop");
     });
   }
-  job.options.twin_map.jobs = fleet.fleet.jobs;
+  job.options.twin_map.jobs = bt::app::ThreadsOfOneRun(fleet.fleet, !fleet.manifest.empty());
   if (!fleet.manifest.empty()) {
-    job.options.twin_map.jobs = bt::app::RowThreads(fleet.fleet);
     fleet.base = job;
     fleet.fleet.quiet = job.quiet;
     fleet.fleet.command_line = job.command_line;

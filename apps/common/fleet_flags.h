@@ -31,10 +31,12 @@ inline void DescribeSingleRunJobs(CLI::App& app, const std::string& single_run_w
       "--manifest: rows at once (docs/fleet.md)");
 }
 
-/// The threads of one row's own work when `options.jobs` rows run at once: the cores that the
-/// rows leave, at least one (each row of the default run is on one thread; --jobs 1 gives the
-/// one row every core). The outputs do not depend on it.
-inline int RowThreads(const bt::fleet::FleetOptions& options) {
+/// The threads of one run's own work. A single run (`manifest` false) gets --jobs (0: every
+/// core). A manifest row, with `options.jobs` rows at once, gets the cores that the rows leave,
+/// at least one (each row of the default run is on one thread; --jobs 1 gives the one row
+/// every core). The outputs do not depend on it.
+inline int ThreadsOfOneRun(const bt::fleet::FleetOptions& options, bool manifest) {
+  if (!manifest) return options.jobs;
   return std::max(1, bt::ResolveJobs(0) / bt::ResolveJobs(options.jobs));
 }
 

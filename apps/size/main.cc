@@ -54,9 +54,8 @@ int main(int argc, char** argv) {
   if (!data_root.empty()) job.data_root = data_root;
   if (load >= 0) job.load_n = load;
   job.command_line = bt::JoinCommandLine(argc, argv);
-  job.options.jobs = fleet.fleet.jobs;
+  job.options.jobs = bt::app::ThreadsOfOneRun(fleet.fleet, !fleet.manifest.empty());
   if (!fleet.manifest.empty()) {
-    job.options.jobs = bt::app::RowThreads(fleet.fleet);
     fleet.base = job;
     fleet.fleet.quiet = job.quiet;
     fleet.fleet.command_line = job.command_line;

@@ -77,7 +77,7 @@ int main(int argc, char** argv) {
   if (!fleet.manifest.empty()) {
     if (!data_root.empty()) f.data_root = data_root;
     f.command_line = bt::JoinCommandLine(argc, argv);
-    f.options.jobs = bt::app::RowThreads(fleet.fleet);
+    f.options.jobs = bt::app::ThreadsOfOneRun(fleet.fleet, /*manifest=*/true);
     fleet.base = f;
     fleet.fleet.quiet = f.quiet;
     fleet.fleet.command_line = f.command_line;
@@ -94,7 +94,7 @@ int main(int argc, char** argv) {
     for (std::size_t i = 0; i + 1 < holdout_dataset.size(); i += 2)
       f.holdout_records.emplace_back(holdout_dataset[i], holdout_dataset[i + 1]);
     if (!data_root.empty()) f.data_root = data_root;
-    f.options.jobs = fleet.fleet.jobs;  // --jobs: twin simulations at once (0: every core).
+    f.options.jobs = bt::app::ThreadsOfOneRun(fleet.fleet, /*manifest=*/false);
     f.json_out = json_out;
     f.report_dir = report_dir;
     f.command_line = bt::JoinCommandLine(argc, argv);
